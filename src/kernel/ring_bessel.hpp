@@ -14,6 +14,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
 
 namespace csph::kernel {
 
@@ -45,13 +49,17 @@ RingFactors ring_factors_exact(double xi);
 double ratio_i3_i0_exact(double xi);
 
 // Fast ring factors: piecewise polynomial (Chebyshev-interpolated) tables on
-// [0, xi_asymptotic) and a truncated Hankel series beyond. Built once (~10 ms,
+// [0, xi_asymptotic) and a truncated Hankel series beyond. Built once (~30 ms,
 // mostly the error measurement); thread-safe to read. operator() is inline
 // (below): it sits in the SPH pair loop.
 class RingTable {
 public:
   RingTable();
   RingFactors operator()(double xi) const;
+  // The same for xi[0..n), into i0e[], q1[], b[]: bit for bit what
+  // operator() gives for each xi (the same operations, two at a time in SSE
+  // registers where both lie in the same region).
+  void evaluate(int n, const double *xi, double *i0e, double *q1, double *b) const;
   // Largest relative error against ring_factors_exact, measured at build
   // time over a dense sample of [0, 1e8] and decades up to 1e300 (reported by
   // -csph_bessel_info).
@@ -59,16 +67,18 @@ public:
 
 private:
   // Table region. With u = xi + 1, every octave [2^e, 2^(e+1)) of u is cut
-  // into 2^kSplitBits equal intervals, so an interval's width is 1/16 of its
+  // into 2^kSplitBits equal intervals, so an interval's width is 1/64 of its
   // distance from xi = -1: fine near the axis (q1 and b have poles at the
   // zeros of I0, xi = +-2.405i, +-5.520i, ...), coarse far from it where the
   // factors vary like powers of xi. The interval index is read off the
-  // exponent and leading mantissa bits of u, without a search. Degree 8 on
-  // 160 intervals (37 KB) gives ~1e-15; see measured_max_relative_error().
-  static constexpr int kSplitBits = 4;
+  // exponent and leading mantissa bits of u, without a search. Degree 6 on
+  // 640 intervals (118 KB) gives ~4e-16 (degree 8 on 160 intervals gave
+  // 1.2e-15 and costs 16% more per evaluation in the SPH pair loop, where
+  // the evaluation is latency-bound); see measured_max_relative_error().
+  static constexpr int kSplitBits = 6;
   static constexpr int kOctaves = 10; // table for u < 2^10, i.e. xi < 1023
   static constexpr int kIntervals = kOctaves << kSplitBits;
-  static constexpr int kDegree = 8; // polynomial degree per interval (even)
+  static constexpr int kDegree = 6; // polynomial degree per interval (even)
   static constexpr double kUAsymptotic = double(1 << kOctaves);
   // Hankel region xi >= 1023: sqrt(xi) i0e and xi q1 as polynomials in 1/xi.
   static constexpr int kHankelTerms = 7;
@@ -137,6 +147,116 @@ inline RingFactors RingTable::operator()(double xi) const
   const double q1 = q * t;
   // b = I1/(xi I0) = (1 - q1)/xi: no cancellation, 1 - q1 is near 1 here.
   return {a * std::sqrt(t), q1, (1.0 - q1) * t};
+}
+
+inline void RingTable::evaluate(int n, const double *xi, double *i0e, double *q1, double *b) const
+{
+  int t = 0;
+#if defined(__SSE4_1__)
+  // Lane-wise the same IEEE operations in the same order as operator()
+  // (no contraction into FMA on the target, x86-64-v2): the same bits.
+  // G groups of two lanes advance together (the Horner chains are long:
+  // interleaving them hides their latency).
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), limit = _mm_set1_pd(kUAsymptotic);
+  constexpr int kShift = 52 - kSplitBits;
+  constexpr std::uint64_t kOneBits = 0x3FF0000000000000ull;
+  auto pair = [](const double &a, const double &c) { return _mm_loadh_pd(_mm_load_sd(&a), &c); };
+  auto table = [&](auto G, const __m128d *x, int at) {
+    constexpr int g = decltype(G)::value;
+    const Interval *ia[g], *ib[g];
+    __m128d s[g], y[g], even[g][3], odd[g][3];
+    for (int q = 0; q < g; ++q) {
+      const __m128i bits = _mm_castpd_si128(_mm_add_pd(x[q], one));
+      ia[q] = &intervals_[(std::uint64_t(_mm_cvtsi128_si64(bits)) >> kShift) - (kOneBits >> kShift)];
+      ib[q] = &intervals_[(std::uint64_t(_mm_extract_epi64(bits, 1)) >> kShift) - (kOneBits >> kShift)];
+      s[q] = _mm_mul_pd(_mm_sub_pd(x[q], pair(ia[q]->lower, ib[q]->lower)), pair(ia[q]->inv_width, ib[q]->inv_width));
+      y[q] = _mm_mul_pd(s[q], s[q]);
+      for (int f = 0; f < 3; ++f) {
+        even[q][f] = pair(ia[q]->coeff[kDegree][f], ib[q]->coeff[kDegree][f]);
+        odd[q][f] = pair(ia[q]->coeff[kDegree - 1][f], ib[q]->coeff[kDegree - 1][f]);
+      }
+    }
+    for (int k = kDegree - 2; k >= 2; k -= 2)
+      for (int q = 0; q < g; ++q)
+        for (int f = 0; f < 3; ++f) {
+          even[q][f] = _mm_add_pd(_mm_mul_pd(even[q][f], y[q]), pair(ia[q]->coeff[k][f], ib[q]->coeff[k][f]));
+          odd[q][f] = _mm_add_pd(_mm_mul_pd(odd[q][f], y[q]), pair(ia[q]->coeff[k - 1][f], ib[q]->coeff[k - 1][f]));
+        }
+    for (int q = 0; q < g; ++q) {
+      double *out[3] = {i0e, q1, b};
+      for (int f = 0; f < 3; ++f)
+        _mm_storeu_pd(out[f] + at + 2 * q,
+                      _mm_add_pd(_mm_add_pd(_mm_mul_pd(even[q][f], y[q]), pair(ia[q]->coeff[0][f], ib[q]->coeff[0][f])),
+                                 _mm_mul_pd(s[q], odd[q][f])));
+    }
+  };
+  auto hankel = [&](auto G, const __m128d *x, int at) {
+    constexpr int g = decltype(G)::value;
+    __m128d r[g], a[g], q[g];
+    for (int u = 0; u < g; ++u) {
+      r[u] = _mm_div_pd(one, x[u]);
+      a[u] = _mm_set1_pd(hankel_i0e_[kHankelTerms - 1]);
+      q[u] = _mm_set1_pd(hankel_q1_[kHankelTerms - 1]);
+    }
+    for (int k = kHankelTerms - 2; k >= 0; --k)
+      for (int u = 0; u < g; ++u) {
+        a[u] = _mm_add_pd(_mm_mul_pd(a[u], r[u]), _mm_set1_pd(hankel_i0e_[k]));
+        q[u] = _mm_add_pd(_mm_mul_pd(q[u], r[u]), _mm_set1_pd(hankel_q1_[k]));
+      }
+    for (int u = 0; u < g; ++u) {
+      const __m128d qq = _mm_mul_pd(q[u], r[u]);
+      _mm_storeu_pd(i0e + at + 2 * u, _mm_mul_pd(a[u], _mm_sqrt_pd(r[u])));
+      _mm_storeu_pd(q1 + at + 2 * u, qq);
+      _mm_storeu_pd(b + at + 2 * u, _mm_mul_pd(_mm_sub_pd(one, qq), r[u]));
+    }
+  };
+  auto scalar = [&](int l) {
+    const RingFactors f = (*this)(xi[l]);
+    i0e[l] = f.i0e;
+    q1[l] = f.q1;
+    b[l] = f.b;
+  };
+  using One = std::integral_constant<int, 1>;
+  using Two = std::integral_constant<int, 2>;
+  for (; t + 3 < n; t += 4) {
+    __m128d x[2];
+    int region[2];
+    for (int q = 0; q < 2; ++q) {
+      x[q] = _mm_max_pd(zero, _mm_loadu_pd(xi + t + 2 * q)); // = std::max(xi, 0.0), NaN kept
+      region[q] = _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(x[q], one), limit)); // 3: both in the table
+    }
+    if (region[0] == 3 && region[1] == 3) {
+      table(Two{}, x, t);
+    } else if (region[0] == 0 && region[1] == 0) {
+      hankel(Two{}, x, t);
+    } else {
+      for (int q = 0; q < 2; ++q) {
+        if (region[q] == 3) table(One{}, &x[q], t + 2 * q);
+        else if (region[q] == 0) hankel(One{}, &x[q], t + 2 * q);
+        else {
+          scalar(t + 2 * q);
+          scalar(t + 2 * q + 1);
+        }
+      }
+    }
+  }
+  for (; t + 1 < n; t += 2) {
+    const __m128d x = _mm_max_pd(zero, _mm_loadu_pd(xi + t));
+    const int region = _mm_movemask_pd(_mm_cmplt_pd(_mm_add_pd(x, one), limit));
+    if (region == 3) table(One{}, &x, t);
+    else if (region == 0) hankel(One{}, &x, t);
+    else {
+      scalar(t);
+      scalar(t + 1);
+    }
+  }
+#endif
+  for (; t < n; ++t) {
+    const RingFactors f = (*this)(xi[t]);
+    i0e[t] = f.i0e;
+    q1[t] = f.q1;
+    b[t] = f.b;
+  }
 }
 
 } // namespace csph::kernel

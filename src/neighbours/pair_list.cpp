@@ -2,144 +2,217 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
-
-#include <omp.h>
+#include <utility>
 
 namespace csph {
 
 namespace {
-constexpr int kBitsPerDim = 21; // 3 x 21 bits fit a 64-bit key
-constexpr std::int64_t kMaxCells = (std::int64_t(1) << kBitsPerDim) - 2;
-
-std::uint64_t pack_key(const std::int64_t c[3])
-{
-  return (std::uint64_t(c[0]) << (2 * kBitsPerDim)) | (std::uint64_t(c[1]) << kBitsPerDim) |
-         std::uint64_t(c[2]);
-}
+constexpr int kBitsPerDim = 21;                                         // sparse keys: 3 x 21 bits
+constexpr std::int64_t kMaxCells = (std::int64_t(1) << kBitsPerDim) - 4; // cells per axis, padding included
+// A dense grid is used while it has at most this many cells per point (+ a
+// constant): its memory then stays a few bytes per particle.
+constexpr std::int64_t kDenseCellsPerPoint = 2;
+constexpr std::int64_t kDenseCellsConstant = 4096;
 } // namespace
 
-void NeighbourSearch::build(int dim, int n_owned, int n_total, const double *x, double cutoff,
-                            PairList &pairs)
+void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int sub, const int *axes)
 {
-  // Cell coordinates relative to the bounding box, offset by one so that the
-  // neighbour cells of any particle have non-negative coordinates.
+  if (dim < 1 || dim > 3) throw std::invalid_argument("CellGrid: dim must be 1, 2 or 3");
+  if (sub < 1 || sub > kMaxSub) throw std::invalid_argument("CellGrid: sub must be 1 or 2");
+  dim_ = dim;
+  n_ = n;
+  // Cell axis d is coordinate axes[d] (the stencil is symmetric: only the
+  // order of the cells changes).
+  const double *x[3] = {nullptr, nullptr, nullptr};
+  for (int d = 0; d < dim; ++d) {
+    const int a = axes ? axes[d] : d;
+    if (a < 0 || a >= dim) throw std::invalid_argument("CellGrid: bad axis order");
+    x[d] = xin[a];
+  }
+
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (int d = 0; d < dim; ++d) {
-    lo[d] = hi[d] = n_total ? x[d] : 0.0;
-  }
-  for (int i = 0; i < n_total; ++i)
-    for (int d = 0; d < dim; ++d) {
-      lo[d] = std::min(lo[d], x[dim * i + d]);
-      hi[d] = std::max(hi[d], x[dim * i + d]);
+    double l = n ? x[d][0] : 0.0, h = l;
+    const double *xd = x[d];
+#pragma omp parallel for reduction(min : l) reduction(max : h) schedule(static) if (n > kParallelThresholdLinear)
+    for (int i = 0; i < n; ++i) {
+      l = std::min(l, xd[i]);
+      h = std::max(h, xd[i]);
     }
-  const double inv_cell = 1.0 / cutoff;
+    lo[d] = l;
+    hi[d] = h;
+  }
+  // A box too wide for the keys of cutoff / sub cells (over 1e6 cutoffs)
+  // takes cells of a whole cutoff (up to 2e6 cutoffs).
+  for (int d = 0; d < dim; ++d)
+    if ((hi[d] - lo[d]) / cutoff * sub >= double(kMaxCells - 1 - 2 * sub)) sub = 1;
+  sub_ = sub;
+  const int m = sub;
+  nrows_ = dim == 1 ? 0 : (dim == 2 ? m : 2 * m * (m + 1));
+  stride_ = 1 + 2 * nrows_;
+  // Cells a hair larger than cutoff / m: two points closer than the cutoff
+  // are never m + 1 cells apart through the rounding of (x - lo) / side.
+  const double side = cutoff / m * (1.0 + 1e-9);
+  const double inv = 1.0 / side;
+  std::int64_t nc[3] = {1, 1, 1};
+  double total_d = 1.0;
   for (int d = 0; d < dim; ++d) {
-    if (!std::isfinite(lo[d]) || !std::isfinite(hi[d]) || (hi[d] - lo[d]) * inv_cell > double(kMaxCells))
+    // (min/max skip NaNs: the coordinates themselves are checked below.)
+    if (!std::isfinite(lo[d]) || !std::isfinite(hi[d]) || !((hi[d] - lo[d]) * inv < double(kMaxCells - 1 - 2 * m)))
       throw std::runtime_error("neighbour search: particle positions are not finite or span more than 2e6 kernel cutoffs");
+    nc[d] = static_cast<std::int64_t>((hi[d] - lo[d]) * inv) + 1 + 2 * m; // cells m .. nc-1-m used, m of padding each side
+    total_d *= double(nc[d]);
   }
+  dense_ = total_d <= double(kDenseCellsPerPoint) * n + double(kDenseCellsConstant);
+  const std::int64_t str[3] = {1, nc[0], nc[0] * nc[1]};
 
-  key_.resize(n_total);
-  for (int i = 0; i < n_total; ++i) {
-    std::int64_t c[3] = {0, 0, 0};
-    for (int d = 0; d < dim; ++d) c[d] = 1 + static_cast<std::int64_t>((x[dim * i + d] - lo[d]) * inv_cell);
-    key_[i] = pack_key(c);
-  }
-  // Sort particles by cell; ties by index, so the order is deterministic.
-  sorted_index_.resize(n_total);
-  std::iota(sorted_index_.begin(), sorted_index_.end(), 0);
-  std::sort(sorted_index_.begin(), sorted_index_.end(), [&](int a, int b) {
-    return key_[a] < key_[b] || (key_[a] == key_[b] && a < b);
-  });
-  cell_key_.clear();
-  cell_begin_.clear();
-  cell_of_.assign(n_total, -1);
-  for (int k = 0; k < n_total; ++k) {
-    const std::uint64_t key = key_[sorted_index_[k]];
-    if (cell_key_.empty() || cell_key_.back() != key) {
-      cell_key_.push_back(key);
-      cell_begin_.push_back(k);
+  key_.resize(n);
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite) if (n > kParallelThresholdLinear)
+  for (int i = 0; i < n; ++i) {
+    std::int64_t key = 0;
+    for (int d = 0; d < dim; ++d) {
+      const double s = (x[d][i] - lo[d]) * inv;
+      if (!(s >= 0.0 && s < double(nc[d] - 2 * m))) { // NaN fails
+        finite = false;
+        continue;
+      }
+      const std::int64_t c = m + static_cast<std::int64_t>(s);
+      key += dense_ ? c * str[d] : (c << (kBitsPerDim * d));
     }
-    cell_of_[sorted_index_[k]] = static_cast<int>(cell_key_.size()) - 1;
+    key_[i] = key;
   }
-  cell_begin_.push_back(n_total);
-  const int ncells = static_cast<int>(cell_key_.size());
+  if (!finite)
+    throw std::runtime_error("neighbour search: particle positions are not finite or span more than 2e6 kernel cutoffs");
 
-  // Neighbour cells of every occupied cell (the cell itself included).
-  const std::uint64_t mask = (std::uint64_t(1) << kBitsPerDim) - 1;
-  cell_neighbours_begin_.assign(ncells + 1, 0);
-  cell_neighbours_.clear();
-  for (int c = 0; c < ncells; ++c) {
-    cell_neighbours_begin_[c] = static_cast<int>(cell_neighbours_.size());
-    const std::int64_t cc[3] = {std::int64_t((cell_key_[c] >> (2 * kBitsPerDim)) & mask),
-                                std::int64_t((cell_key_[c] >> kBitsPerDim) & mask),
-                                std::int64_t(cell_key_[c] & mask)};
-    const int span[3] = {1, dim > 1 ? 1 : 0, dim > 2 ? 1 : 0};
-    for (int a = -span[0]; a <= span[0]; ++a)
-      for (int b = -span[1]; b <= span[1]; ++b)
-        for (int g = -span[2]; g <= span[2]; ++g) {
-          const std::int64_t nc[3] = {cc[0] + a, cc[1] + b, cc[2] + g};
-          const std::uint64_t nk = pack_key(nc);
-          auto it = std::lower_bound(cell_key_.begin(), cell_key_.end(), nk);
-          if (it != cell_key_.end() && *it == nk)
-            cell_neighbours_.push_back(static_cast<int>(it - cell_key_.begin()));
-        }
+  // Sort by key, ties by input index.
+  order_.resize(n);
+  if (dense_) {
+    ncells_ = static_cast<long>(total_d);
+    cell_start_.assign(ncells_ + 1, 0);
+    for (int i = 0; i < n; ++i) ++cell_start_[key_[i] + 1];
+    for (long c = 0; c < ncells_; ++c) cell_start_[c + 1] += cell_start_[c];
+    for (int i = 0; i < n; ++i) order_[cell_start_[key_[i]]++] = i; // stable: i ascending
+    // cell_start_[c] is now the end of cell c: shift back by one.
+    for (long c = ncells_; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+    cell_start_[0] = 0;
+  } else {
+    std::iota(order_.begin(), order_.end(), 0);
+    std::sort(order_.begin(), order_.end(),
+              [&](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
   }
-  cell_neighbours_begin_[ncells] = static_cast<int>(cell_neighbours_.size());
 
-  // Partners of each owned particle, by contiguous blocks of i per thread;
-  // concatenating the blocks in order makes the list independent of the
-  // thread count.
+  // Occupied cells.
+  cell_of_.resize(n);
+  occ_key_.clear();
+  occ_begin_.clear();
+  for (int k = 0; k < n; ++k) {
+    const std::int64_t key = key_[order_[k]];
+    if (occ_key_.empty() || occ_key_.back() != key) {
+      occ_key_.push_back(key);
+      occ_begin_.push_back(k);
+    }
+    cell_of_[k] = static_cast<int>(occ_key_.size()) - 1;
+  }
+  occ_begin_.push_back(n);
+  const int nocc = static_cast<int>(occ_key_.size());
+  if (!dense_) ncells_ = nocc;
+
+  // First sorted index with a cell key >= K (K in the key space of this grid).
+  auto start = [&](std::int64_t K) -> int {
+    if (dense_) return cell_start_[K];
+    return occ_begin_[std::lower_bound(occ_key_.begin(), occ_key_.end(), K) - occ_key_.begin()];
+  };
+  // Row offsets of the half stencil, in increasing order of key: 2D rows
+  // dz = 1..m; 3D rows (dy = 1..m, dz = 0), then (dy = -m..m, dz = 1..m).
+  const std::int64_t s1 = dense_ ? str[1] : (std::int64_t(1) << kBitsPerDim);
+  const std::int64_t s2 = dense_ ? str[2] : (std::int64_t(1) << (2 * kBitsPerDim));
+  std::int64_t fwd_off[2 * kMaxSub * (kMaxSub + 1)], bwd_off[2 * kMaxSub * (kMaxSub + 1)];
+  {
+    int r = 0;
+    if (dim == 2)
+      for (int dz = 1; dz <= m; ++dz) fwd_off[r++] = dz * s1;
+    if (dim == 3) {
+      for (int dy = 1; dy <= m; ++dy) fwd_off[r++] = dy * s1;
+      for (int dz = 1; dz <= m; ++dz)
+        for (int dy = -m; dy <= m; ++dy) fwd_off[r++] = dz * s2 + dy * s1;
+    }
+    for (int q = 0; q < r; ++q) bwd_off[r - 1 - q] = -fwd_off[q];
+  }
+  fwd_.resize(std::size_t(stride_) * nocc);
+  bwd_.resize(std::size_t(stride_) * nocc);
+#pragma omp parallel for schedule(static) if (nocc > kParallelThresholdLinear)
+  for (int c = 0; c < nocc; ++c) {
+    const std::int64_t K = occ_key_[c];
+    int *f = &fwd_[std::size_t(stride_) * c];
+    int *b = &bwd_[std::size_t(stride_) * c];
+    f[0] = start(K + m + 1); // end of the m-th next cell in the row
+    b[0] = start(K - m);     // start of the m-th previous cell in the row
+    for (int r = 0; r < nrows_; ++r) {
+      f[1 + 2 * r] = start(K + fwd_off[r] - m);
+      f[2 + 2 * r] = start(K + fwd_off[r] + m + 1);
+      b[1 + 2 * r] = start(K + bwd_off[r] - m);
+      b[2 + 2 * r] = start(K + bwd_off[r] + m + 1);
+    }
+  }
+}
+
+std::size_t CellGrid::memory_bytes() const
+{
+  return sizeof(int) * (order_.capacity() + cell_of_.capacity() + fwd_.capacity() + bwd_.capacity() +
+                        cell_start_.capacity() + occ_begin_.capacity()) +
+         sizeof(std::int64_t) * (key_.capacity() + occ_key_.capacity());
+}
+
+void NeighbourSearch::build(int dim, int n_owned, int n_total, const double *x, double cutoff, PairList &pairs)
+{
+  std::vector<double> soa(std::size_t(dim) * n_total);
+  const double *xs[3] = {nullptr, nullptr, nullptr};
+  for (int d = 0; d < dim; ++d) {
+    for (int i = 0; i < n_total; ++i) soa[std::size_t(d) * n_total + i] = x[dim * i + d];
+    xs[d] = soa.data() + std::size_t(d) * n_total;
+  }
+  grid_.bin(dim, n_total, xs, cutoff);
+  const std::vector<int> &order = grid_.order();
   const double rc2 = cutoff * cutoff;
-  const int nthreads = omp_get_max_threads();
-  thread_partners_.resize(nthreads);
-  thread_counts_.resize(nthreads);
+
+  // All pairs closer than the cutoff with an owned member, as (lower input
+  // index, higher), then sorted: the list does not depend on the grid.
+  std::vector<std::pair<int, int>> found;
+  std::vector<double> xk(dim);
+  for (int k = 0; k < n_total; ++k) {
+    int b[CellGrid::kMaxRanges], e[CellGrid::kMaxRanges];
+    const int nr = grid_.forward_ranges(k, b, e);
+    const int a = order[k];
+    for (int r = 0; r < nr; ++r)
+      for (int s = b[r]; s < e[r]; ++s) {
+        const int j = order[s];
+        double r2 = 0.0;
+        for (int d = 0; d < dim; ++d) {
+          const double dx = x[dim * a + d] - x[dim * j + d];
+          r2 += dx * dx;
+        }
+        if (!(r2 < rc2)) continue;
+        const int lo = std::min(a, j), hi = std::max(a, j);
+        if (lo < n_owned) found.emplace_back(lo, hi);
+      }
+  }
+  std::sort(found.begin(), found.end());
+
+  const int np = static_cast<int>(found.size());
   pairs.n_owned = n_owned;
   pairs.first_begin.assign(n_owned + 1, 0);
-#pragma omp parallel num_threads(n_owned > kParallelThreshold ? nthreads : 1)
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const int i0 = static_cast<int>((long(n_owned) * t) / nt);
-    const int i1 = static_cast<int>((long(n_owned) * (t + 1)) / nt);
-    std::vector<int> &out = thread_partners_[t];
-    out.clear();
-    for (int other = nt; t == 0 && other < nthreads; ++other) thread_partners_[other].clear();
-    for (int i = i0; i < i1; ++i) {
-      const int before = static_cast<int>(out.size());
-      const double *xi = x + dim * i;
-      const int c = cell_of_[i];
-      for (int q = cell_neighbours_begin_[c]; q < cell_neighbours_begin_[c + 1]; ++q) {
-        const int nc = cell_neighbours_[q];
-        for (int s = cell_begin_[nc]; s < cell_begin_[nc + 1]; ++s) {
-          const int j = sorted_index_[s];
-          if (j <= i) continue;
-          double r2 = 0.0;
-          for (int d = 0; d < dim; ++d) {
-            const double dx = xi[d] - x[dim * j + d];
-            r2 += dx * dx;
-          }
-          if (r2 < rc2) out.push_back(j);
-        }
-      }
-      pairs.first_begin[i + 1] = static_cast<int>(out.size()) - before;
-    }
+  pairs.partner.resize(np);
+  pairs.first_of.resize(np);
+  for (int k = 0; k < np; ++k) {
+    pairs.first_of[k] = found[k].first;
+    pairs.partner[k] = found[k].second;
+    ++pairs.first_begin[found[k].first + 1];
   }
   for (int i = 0; i < n_owned; ++i) pairs.first_begin[i + 1] += pairs.first_begin[i];
-  const int np = pairs.first_begin[n_owned];
-  pairs.partner.resize(np);
-  {
-    int at = 0;
-    for (int t = 0; t < nthreads; ++t) {
-      std::copy(thread_partners_[t].begin(), thread_partners_[t].end(), pairs.partner.begin() + at);
-      at += static_cast<int>(thread_partners_[t].size());
-    }
-  }
-  pairs.first_of.resize(np);
-#pragma omp parallel for schedule(static) if (n_owned > kParallelThreshold)
-  for (int i = 0; i < n_owned; ++i)
-    for (int k = pairs.first_begin[i]; k < pairs.first_begin[i + 1]; ++k) pairs.first_of[k] = i;
 
   // Transposed index (counting sort by the second partner; stable, so pairs
   // appear in increasing pair index for each particle).

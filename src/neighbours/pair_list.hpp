@@ -1,17 +1,25 @@
-// Neighbour search: a half pair list in compressed-row form, built in O(N)
-// from a cell grid of cell size = the kernel cutoff radius.
+// Neighbour search on a cell grid of cell size = the kernel cutoff radius.
 //
-// Each unordered pair {i, j} of particles closer than the cutoff is stored
-// once, under its lower index i ("first"), so the expensive pair kernel is
-// evaluated once per pair. The transposed index lets every particle find the
-// pairs in which it is the "second" partner, so that forces can be gathered
-// per particle in a fixed order: the result is the same bit for bit whatever
-// the number of threads.
+// CellGrid bins points into cells in O(N) (a counting sort into a dense grid;
+// when the bounding box is so large that a dense grid would cost more memory
+// than the particles -- a debris particle far away -- a sorted list of the
+// occupied cells instead, same order). Points are sorted by cell (row-major,
+// axis 0 fastest) and, within a cell, by input index: a function of the
+// positions only, whatever the history, the thread count or the path taken.
 //
-// Particles [0, n_owned) own their forces; particles [n_owned, n_total) are
-// ghosts (mirror or periodic images): they appear as partners of owned
-// particles but receive nothing, so they are never "first" and never
-// indexed in the transposed list.
+// Cells are 1/m of the cutoff (m = 2 by default: the stencil of
+// (2m+1)^dim cells then covers 2.0 times the area of the cutoff circle's
+// half in 2D instead of 2.9 with m = 1, so fewer distance tests). In the
+// sorted order the cells of one row of the stencil are contiguous, so the
+// candidates of point k with a larger sorted index (its "forward" half
+// stencil) are a few contiguous index ranges: the rest of its own cell and
+// the next m cells of the row, then whole rows above it (1D: one range, 2D:
+// 1 + m, 3D: 1 + 2m(m+1)). The "backward" ranges are their mirror image.
+// SphModel sweeps over the forward ranges to find every pair once.
+//
+// NeighbourSearch::build keeps the original interface (an explicit half pair
+// list in compressed-row form, pairs under their lower input index with the
+// partners in increasing order); the scene set-up uses it for its overlap check.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -22,6 +30,78 @@ namespace csph {
 // more than it saves, and on a loaded machine a descheduled thread stalls
 // every barrier.
 constexpr long kParallelThreshold = 4096;
+// The same for loops doing a few nanoseconds of work per item (copies,
+// binning, the equation of state): serial below this, so that a right-hand
+// side has one parallel region (the pair sweep) up to ~1e5 particles.
+constexpr long kParallelThresholdLinear = 1L << 17;
+
+class CellGrid {
+public:
+  static constexpr int kMaxSub = 2;
+  static constexpr int kMaxRanges = 1 + 2 * kMaxSub * (kMaxSub + 1); // 3D: own row + 2m(m+1) rows
+
+  // Bins n points with coordinates x[d][i] (d < dim) into cells of side
+  // >= cutoff / sub (a hair larger, so that two points closer than the
+  // cutoff are never more than sub cells apart whatever the rounding);
+  // sub = 1 or 2 (1 when the box is wider than 1e6 cutoffs). Throws on
+  // non-finite coordinates or a box wider than ~2e6 cutoffs.
+  // axes (optional): the order of the axes in the cell order, fastest
+  // first (default 0, 1, 2).
+  void bin(int dim, int n, const double *const *x, double cutoff, int sub = 2, const int *axes = nullptr);
+
+  int size() const { return n_; }
+  int dim() const { return dim_; }
+  int sub() const { return sub_; } // cells per cutoff of the last bin()
+  // order()[k]: input index of the k-th point in sorted (cell) order.
+  const std::vector<int> &order() const { return order_; }
+  bool dense() const { return dense_; }
+  long cells() const { return ncells_; } // dense: grid cells; sparse: occupied cells
+
+  // Candidate partners j > k (sorted indices) of sorted point k: returns the
+  // number of ranges [b[r], e[r]), in increasing order of index, disjoint.
+  int forward_ranges(int k, int *b, int *e) const
+  {
+    const int *c = &fwd_[std::size_t(stride_) * cell_of_[k]];
+    b[0] = k + 1;
+    e[0] = c[0];
+    for (int r = 0; r < nrows_; ++r) {
+      b[r + 1] = c[1 + 2 * r];
+      e[r + 1] = c[2 + 2 * r];
+    }
+    return nrows_ + 1;
+  }
+  // Candidate partners j < k: the mirror image of forward_ranges, also in
+  // increasing order of index.
+  int backward_ranges(int k, int *b, int *e) const
+  {
+    const int *c = &bwd_[std::size_t(stride_) * cell_of_[k]];
+    for (int r = 0; r < nrows_; ++r) {
+      b[r] = c[1 + 2 * r];
+      e[r] = c[2 + 2 * r];
+    }
+    b[nrows_] = c[0];
+    e[nrows_] = k;
+    return nrows_ + 1;
+  }
+  std::size_t memory_bytes() const;
+
+private:
+  int dim_ = 0, n_ = 0;
+  int sub_ = 2;    // cells per cutoff
+  int nrows_ = 0;  // rows of the half stencil besides the own row: 0, m, 2m(m+1) in 1D, 2D, 3D
+  int stride_ = 1; // ints per occupied cell in fwd_ / bwd_: 1 + 2 nrows
+  bool dense_ = true;
+  long ncells_ = 0;
+  std::vector<int> order_;   // sorted k -> input index
+  std::vector<int> cell_of_; // sorted k -> occupied cell number
+  std::vector<int> fwd_;     // per occupied cell: own-row end, then [b, e) per row
+  std::vector<int> bwd_;     // per occupied cell: own-row begin, then [b, e) per row
+  // Scratch.
+  std::vector<std::int64_t> key_;   // per input point: dense cell index, or packed cell coordinates
+  std::vector<int> cell_start_;     // dense: first sorted index of every grid cell (ncells + 1)
+  std::vector<std::int64_t> occ_key_; // key of every occupied cell
+  std::vector<int> occ_begin_;      // first sorted index of every occupied cell (+ end)
+};
 
 struct PairList {
   int n_owned = 0;
@@ -36,24 +116,12 @@ struct PairList {
 class NeighbourSearch {
 public:
   // x: n_total points, coordinates interleaved (x[dim*i + d]); cutoff > 0.
-  // Builds the pair list of all pairs (i < j, i owned) with |x_i - x_j| < cutoff.
+  // Builds the pair list of all pairs (i < j, i owned) with |x_i - x_j| < cutoff,
+  // partners of each i in increasing order.
   void build(int dim, int n_owned, int n_total, const double *x, double cutoff, PairList &pairs);
 
-  // Cell keys of the last build (particles sorted by cell), for reordering
-  // particles along the cell grid: order[k] is the k-th particle in cell order.
-  const std::vector<int> &cell_order() const { return sorted_index_; }
-
 private:
-  std::vector<std::uint64_t> key_;        // cell key per particle
-  std::vector<std::uint64_t> sorted_key_; // keys in sorted order
-  std::vector<int> sorted_index_;         // particle index in sorted order
-  std::vector<std::uint64_t> cell_key_;   // distinct cell keys, sorted
-  std::vector<int> cell_begin_;           // size ncells + 1, into sorted_index_
-  std::vector<int> cell_of_;              // cell index per particle
-  std::vector<int> cell_neighbours_;      // for each cell up to 3^dim neighbour cells
-  std::vector<int> cell_neighbours_begin_;
-  std::vector<std::vector<int>> thread_partners_;
-  std::vector<std::vector<int>> thread_counts_;
+  CellGrid grid_;
 };
 
 } // namespace csph

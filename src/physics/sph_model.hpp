@@ -9,6 +9,7 @@
 // and, for comparison, the same physics with the Cartesian Gaussian in 2D and
 // 3D. This code knows nothing of PETSc: it maps one array to another.
 #pragma once
+#include <cstddef>
 #include <vector>
 
 #include "neighbours/pair_list.hpp"
@@ -55,7 +56,15 @@ struct StepLimits {
 };
 
 // Phases of a right-hand side evaluation, timed by whoever sets a Profiler
-// (the TS glue maps them to PETSc log events, so -log_view shows them).
+// (the TS glue maps them to PETSc log events, so -log_view shows them):
+//   neighbour_search: loading the state, ghosts, binning into the cell grid
+//     and gathering the fields in cell order (the pairs themselves are found
+//     in the sweeps below);
+//   pair_kernel: with summation density, the density sweep (search + kernel
+//     + sums); empty with continuity density;
+//   eos: equation of state;
+//   forces: the force sweep (search, kernel and interaction of every pair
+//     in one pass: no pair list is stored) and the step limits.
 enum class Phase { neighbour_search, pair_kernel, eos, forces, count };
 
 class Profiler {
@@ -63,6 +72,12 @@ public:
   virtual ~Profiler() = default;
   virtual void begin(Phase) = 0;
   virtual void end(Phase) = 0;
+};
+
+// Per-thread buffers of the pair sweep: one particle's partners and kernels.
+struct SweepScratch {
+  std::vector<int> j;
+  std::vector<double> q2, w, q1, b, xi, i0e, cand;
 };
 
 class SphModel {
@@ -81,12 +96,13 @@ public:
   // f = du/dt at state u; both are n * layout().nfields long.
   void rhs(const double *u, double *f);
 
-  // Of the last rhs(): the limits on the time step and the derived fields.
+  // Of the last rhs(): the limits on the time step and the derived fields
+  // (in the order of the state).
   const StepLimits &step_limits() const { return limits_; }
-  const std::vector<double> &density() const { return rho_; }
-  const std::vector<double> &pressure() const { return p_; }
-  const std::vector<double> &sound_speed() const { return c_; }
-  long pair_count() const { return pairs_.npairs(); }
+  const std::vector<double> &density() const { return rho_out_; }
+  const std::vector<double> &pressure() const { return p_out_; }
+  const std::vector<double> &sound_speed() const { return c_out_; }
+  long pair_count() const { return pair_count_; } // pairs closer than the cutoff (owned-owned and owned-ghost)
 
   // Apply the yield condition to the state after a step (radial return);
   // returns the number of particles returned to the yield surface.
@@ -95,12 +111,32 @@ public:
   // returns how many were folded. Cylindrical geometries with axis_reflect.
   int fold_axis(double *u) const;
 
+  // For benchmarks: the cost of the parts of the pair sweep of the last
+  // rhs() state (call rhs() first): the sweep doing only the neighbour
+  // search (distance tests), search + ring kernel, and the full sweep.
+  // Seconds per sweep, best of `repeats`, in CPU time of the process
+  // (robust on a loaded machine when single-threaded) and in wall time;
+  // and the pair count.
+  struct SweepCost {
+    double search = 0, kernel = 0, full = 0;                // CPU time
+    double search_wall = 0, kernel_wall = 0, full_wall = 0; // wall time
+    long pairs = 0;
+  };
+  SweepCost measure_sweep(int repeats);
+  // Bytes held by the model's buffers (for the memory benchmark).
+  std::size_t memory_bytes() const;
+
 private:
-  template <Geometry G, bool Strength> void gather(const double *u, double *f);
+  template <class Body> long sweep(Body &body);
+  template <int Dim> int forward_partners(int k, SweepScratch &s) const;
+  template <int Dim> int backward_partners(int k, int k0, SweepScratch &s) const;
+  template <Geometry G, bool Strength, bool Heat> void forces(double *f);
+  template <Geometry G> void density_sweep();
   void load_state(const double *u);
   void make_ghosts();
-  void compute_pair_kernels();
-  void summation_density();
+  void sort_particles(const double *u);
+  void cell_axes(int *axes) const;
+  void setup_blocks();
   void equation_of_state();
 
   PhysicsOptions opt_;
@@ -112,22 +148,36 @@ private:
   bool strength_ = false;
   double norm_ = 1.0; // kernel normalisation for the geometry
 
-  // Particle data for owned particles and ghosts (ghosts after the owned ones).
-  std::vector<double> x_, v_;            // interleaved, dim per particle
-  std::vector<double> rho_, e_, m_, p_, c_;
+  // Input order: the owned particles in state order, then the ghosts.
+  std::vector<double> xin_[3];            // positions (axis-folded, periodic-wrapped)
+  std::vector<signed char> sign_in_;      // -1: the state has r < 0, seen here mirrored
+  std::vector<int> ghost_source_;         // for ghost g: owned particle it images
+  std::vector<signed char> ghost_mirror_; // 1: mirror image (v_z, s_rz flip sign)
+  std::vector<double> ghost_shift_;       // periodic images: the axial shift
+
+  // Internal (sorted) order: particles and ghosts by cell of the grid, so
+  // that neighbours are near in memory and the pair sweep finds them in a
+  // few contiguous index ranges. Rebuilt from the state by every rhs().
+  CellGrid grid_;
+  std::vector<int> ext_;    // sorted k -> input index (owned: state index; ghost g: n + g)
+  std::vector<int> sorted_; // input index -> sorted k
+  std::vector<double> x_[3], v_[3];
+  std::vector<double> rho_, e_, m_, p_, c_, vol_;
   std::vector<double> s_rr_, s_zz_, s_rz_; // deviatoric stress (tension positive)
   std::vector<int> mat_;
-  std::vector<signed char> axis_sign_;   // -1: the state has r < 0, seen here mirrored
-  std::vector<int> ghost_source_;        // for ghost g: owned particle it images
-  std::vector<signed char> ghost_mirror_; // 1: mirror image (v_z, s_rz flip sign)
+  std::vector<signed char> sign_, ghost_;
   // Stress over density squared, compression positive: sigma/rho^2 (eq. 24).
   std::vector<double> sig_rr_, sig_zz_, sig_rz_, sig_tt_;
+  std::vector<double> acc_;       // per sorted particle: the sums of the sweep
+  std::vector<int> block_begin_;  // the sweep's blocks of sorted particles
+  std::vector<long> block_cost_;  // scratch of setup_blocks
+  int max_candidates_ = 0;        // most forward candidates of any particle
+  std::vector<SweepScratch> scratch_;
 
-  NeighbourSearch search_;
-  PairList pairs_;
-  std::vector<double> pw_, pq1_, pb_;       // per pair: normalised W_c, 1 - I1/I0, I1/(xi I0)
-  std::vector<double> sw_, sq1_, sb_;       // per owned particle: the self (i = j) ring factors
-  std::vector<double> max_mu_, accel_;      // per owned particle, for the step limits
+  // State order, of the last rhs().
+  std::vector<double> rho_out_, p_out_, c_out_;
+  std::vector<double> max_mu_, accel_;      // for the step limits
+  long pair_count_ = 0;
   StepLimits limits_;
   Profiler *profiler_ = nullptr;
   struct Timed; // RAII phase timer

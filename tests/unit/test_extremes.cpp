@@ -7,19 +7,12 @@
 
 #include "physics/sph_model.hpp"
 #include "scene/scene.hpp"
+#include "test_support.hpp"
 
 using namespace csph;
+using test::ideal_gas;
 
 namespace {
-
-Material ideal_gas()
-{
-  Material m;
-  m.name = "gas";
-  m.eos = EosKind::ideal_gas;
-  m.gas.gamma = 5.0 / 3.0;
-  return m;
-}
 
 InitialParticles lattice(Geometry g, double h, double pph, std::vector<double> lo, std::vector<double> hi,
                          const StateLayout &L, const PhysicsOptions &opt)

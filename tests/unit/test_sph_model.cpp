@@ -10,8 +10,10 @@
 #include "physics/diagnostics.hpp"
 #include "physics/sph_model.hpp"
 #include "scene/scene.hpp"
+#include "test_support.hpp"
 
 using namespace csph;
+using test::copper;
 
 namespace {
 
@@ -22,26 +24,6 @@ struct Block {
   InitialParticles init;
 };
 
-Material gas(double gamma = 5.0 / 3.0)
-{
-  Material m;
-  m.name = "gas";
-  m.eos = EosKind::ideal_gas;
-  m.gas.gamma = gamma;
-  return m;
-}
-
-Material metal()
-{
-  Material m;
-  m.name = "copper";
-  m.eos = EosKind::mie_gruneisen;
-  m.mg = {8.93, 0.39, 1.5, 2.0};
-  m.shear_modulus = 0.46;
-  m.yield = 4.5e-3;
-  return m;
-}
-
 // A block of tori r in [0, R], z in [-Z, Z] (or shells r in [0, R] in 1D).
 Block make_block(Geometry g, double h, double pph, double R, double Z, bool continuity = true,
                  bool strength = false)
@@ -50,7 +32,7 @@ Block make_block(Geometry g, double h, double pph, double R, double Z, bool cont
   b.layout = StateLayout::make(g, continuity, strength);
   b.opt.geometry = g;
   b.opt.h = h;
-  b.materials = {strength ? metal() : gas()};
+  b.materials = {strength ? copper() : test::ideal_gas()};
   Body body;
   body.shape = "rectangle";
   body.material = b.materials[0].name;
@@ -216,18 +198,7 @@ std::vector<double> disorder(const Block &b, unsigned seed)
   std::vector<double> u = b.init.state;
   for (int i = 0; i < b.init.constants.size(); ++i) {
     double *ui = &u[size_t(L.nfields) * i];
-    for (int d = 0; d < L.dim; ++d) {
-      ui[L.pos + d] += 0.2 * b.opt.h * U(rng) / 2.0;
-      ui[L.vel + d] = 0.3 * U(rng);
-    }
-    if (L.geometry == Geometry::rz || L.geometry == Geometry::cyl1d) ui[L.pos] = std::abs(ui[L.pos]);
-    if (L.rho >= 0) ui[L.rho] *= 1.0 + 0.2 * U(rng);
-    ui[L.e] = 1.0 + 0.5 * U(rng);
-    if (L.strength) {
-      ui[L.s_rr] = 1e-3 * U(rng);
-      ui[L.s_zz] = 1e-3 * U(rng);
-      ui[L.s_rz] = 1e-3 * U(rng);
-    }
+    test::disorder_particle(ui, L, 0.2 * b.opt.h / 2.0, rng, U);
   }
   return u;
 }

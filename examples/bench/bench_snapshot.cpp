@@ -1,0 +1,115 @@
+// Right-hand side cost on a state read from a csph HDF5 output (RZ gas
+// with continuity density, e.g. the spherical Noh at t = 60, whose
+// compressed core holds most of the pairs): ns per pair of the sweep's
+// parts (search, kernel, interaction) and of the whole evaluation, pairs
+// per particle, on 1 thread and on --threads.
+//
+//   bench_snapshot FILE.h5 [--snapshot NAME] [--alpha 2.5] [--beta 2.5]
+//                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--out FILE]
+// Without --snapshot: the last one. h and the geometry (rz) come from the file.
+#include "bench_common.hpp"
+
+#include <hdf5.h>
+
+namespace {
+std::vector<double> read_doubles(hid_t group, const char *name)
+{
+  const hid_t d = H5Dopen2(group, name, H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error(std::string("no dataset ") + name);
+  const hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<double> v(static_cast<size_t>(n));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  return v;
+}
+herr_t last_name(hid_t, const char *name, const H5L_info_t *, void *out)
+{
+  std::string &s = *static_cast<std::string *>(out);
+  if (s.empty() || std::string(name) > s) s = name;
+  return 0;
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  if (argc < 2) {
+    std::cerr << "usage: bench_snapshot FILE.h5 [--snapshot NAME] [--threads 2] [--repeats 5] [--out FILE]\n";
+    return 2;
+  }
+  bench::Args args(argc - 1, argv + 1);
+  const std::string path = argv[1];
+  const int repeats = int(args.num("--repeats", 5));
+  const int threads = int(args.num("--threads", 2));
+  const std::string out = args.get("--out", "bench/snapshot.txt");
+
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) {
+    std::cerr << "cannot open " << path << "\n";
+    return 2;
+  }
+  double h = 1.0;
+  {
+    const hid_t a = H5Aopen(file, "h", H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_DOUBLE, &h);
+    H5Aclose(a);
+  }
+  const hid_t snaps = H5Gopen2(file, "snapshots", H5P_DEFAULT);
+  std::string name = args.get("--snapshot", "");
+  if (name.empty()) H5Literate(snaps, H5_INDEX_NAME, H5_ITER_INC, nullptr, last_name, &name);
+  const hid_t g = H5Gopen2(snaps, name.c_str(), H5P_DEFAULT);
+  const std::vector<double> r = read_doubles(g, "r"), z = read_doubles(g, "z"), vr = read_doubles(g, "v_r"),
+                            vz = read_doubles(g, "v_z"), rho = read_doubles(g, "rho"), e = read_doubles(g, "e"),
+                            mass = read_doubles(g, "mass");
+  H5Gclose(g);
+  H5Gclose(snaps);
+  H5Fclose(file);
+
+  const int n = static_cast<int>(r.size());
+  csph::StateLayout L = csph::StateLayout::make(csph::Geometry::rz, true, false);
+  csph::PhysicsOptions opt;
+  opt.geometry = csph::Geometry::rz;
+  opt.h = h;
+  opt.alpha = args.num("--alpha", 2.5);
+  opt.beta = args.num("--beta", 2.5);
+  csph::Material gas = bench::gas();
+  gas.gas.gamma = args.num("--gamma", 5.0 / 3.0);
+  csph::ParticleConstants c;
+  c.mass = mass;
+  c.material.assign(n, 0);
+  for (int i = 0; i < n; ++i) c.id.push_back(i);
+  std::vector<double> u(size_t(L.nfields) * n), f(u.size());
+  for (int i = 0; i < n; ++i) {
+    double *ui = &u[size_t(L.nfields) * i];
+    ui[L.pos] = r[i];
+    ui[L.pos + 1] = z[i];
+    ui[L.vel] = vr[i];
+    ui[L.vel + 1] = vz[i];
+    ui[L.rho] = rho[i];
+    ui[L.e] = e[i];
+  }
+  bench::Report rep(out);
+  rep.line("# %s, snapshot %s: %d particles, h = %g, RZ gas, best of %d", path.c_str(), name.c_str(), n, h, repeats);
+  rep.line("%-8s %10s %8s %8s %8s %8s %8s %8s %10s", "threads", "pairs", "pairs/p", "search", "kernel", "interact",
+           "sweep", "rhs", "rhs_wall");
+  for (int t : {1, threads}) {
+    omp_set_num_threads(t);
+    csph::SphModel model(opt, L, {gas}, c);
+    model.rhs(u.data(), f.data());
+    double best = 1e300, best_wall = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+      const double c0 = bench::cpu(), w0 = bench::wall();
+      model.rhs(u.data(), f.data());
+      best = std::min(best, bench::cpu() - c0);
+      best_wall = std::min(best_wall, bench::wall() - w0);
+    }
+    const csph::SphModel::SweepCost s = model.measure_sweep(repeats);
+    const double ns = 1e9 / double(s.pairs);
+    rep.line("%-8d %10ld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f  (ns per pair; CPU time, rhs_wall: wall)", t,
+             s.pairs, double(s.pairs) / n, s.search * ns, (s.kernel - s.search) * ns, (s.full - s.kernel) * ns,
+             s.full * ns, best * ns, best_wall * ns);
+    if (t == threads) break;
+  }
+  return 0;
+}

@@ -1,0 +1,54 @@
+// Shared by the unit tests: an ideal gas, copper (Table I), and the
+// disordering of a lattice state.
+#pragma once
+#include <random>
+
+#include "physics/layout.hpp"
+#include "physics/material.hpp"
+
+namespace csph::test {
+
+inline Material ideal_gas(double gamma = 5.0 / 3.0)
+{
+  Material m;
+  m.name = "gas";
+  m.eos = EosKind::ideal_gas;
+  m.gas.gamma = gamma;
+  return m;
+}
+
+// Copper of Table I: rho0 8.93 g/cm^3, c0 0.39 cm/us, s 1.5, Gamma0 2.0,
+// shear modulus 0.46 Mbar, yield 4.5e-3 Mbar.
+inline Material copper()
+{
+  Material m;
+  m.name = "copper";
+  m.eos = EosKind::mie_gruneisen;
+  m.mg = {8.93, 0.39, 1.5, 2.0};
+  m.shear_modulus = 0.46;
+  m.yield = 4.5e-3;
+  return m;
+}
+
+// Disorders one particle's state ui: positions jittered by up to `jitter`,
+// velocities up to 0.3, density and energy varied (and stresses up to 1e-3)
+// by draws of U (uniform on [-1, 1]) from rng, in this order.
+inline void disorder_particle(double *ui, const StateLayout &L, double jitter, std::mt19937 &rng,
+                              std::uniform_real_distribution<double> &U)
+{
+  for (int d = 0; d < L.dim; ++d) {
+    ui[L.pos + d] += jitter * U(rng);
+    ui[L.vel + d] = 0.3 * U(rng);
+  }
+  const bool cylindrical = L.geometry == Geometry::rz || L.geometry == Geometry::cyl1d;
+  if (cylindrical) ui[L.pos] = ui[L.pos] < 0 ? -ui[L.pos] : ui[L.pos];
+  if (L.rho >= 0) ui[L.rho] *= 1.0 + 0.2 * U(rng);
+  ui[L.e] = 1.0 + 0.5 * U(rng);
+  if (L.strength) {
+    ui[L.s_rr] = 1e-3 * U(rng);
+    ui[L.s_zz] = 1e-3 * U(rng);
+    ui[L.s_rz] = 1e-3 * U(rng);
+  }
+}
+
+} // namespace csph::test

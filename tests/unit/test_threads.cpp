@@ -1,0 +1,268 @@
+// The right-hand side is bitwise the same on any number of threads: rhs()
+// on 1, 2 and 3 OpenMP threads gives identical f (and derived fields, step
+// limits) on blocks larger than kParallelThreshold, so that the threaded
+// paths (blocked pair sweep, parallel loads) are taken. Disordered states
+// (jittered lattice, random velocities, densities, energies, stresses),
+// with strength on and off, summation density, heat flux, and ghosts
+// (periodic and mirrored z). Also: the batched kernel evaluations used by
+// the sweep give the same bits as the one-pair ones (the sweep relies on it
+// where a pair straddles two blocks).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <algorithm>
+#include <random>
+
+#include <omp.h>
+
+#include "kernel/ring_bessel.hpp"
+#include "neighbours/pair_list.hpp"
+#include "physics/sph_model.hpp"
+#include "scene/scene.hpp"
+#include "test_support.hpp"
+
+using namespace csph;
+using test::copper;
+
+namespace {
+
+struct Case {
+  const char *name;
+  Geometry g = Geometry::rz;
+  bool strength = false;
+  bool continuity = true;
+  double g1 = 0.0, g2 = 0.0;
+  bool periodic = false, mirror = false;
+  bool hoop = true;
+  double scale = 1.0; // block size factor (linear)
+};
+
+struct Setup {
+  StateLayout layout;
+  PhysicsOptions opt;
+  std::vector<Material> materials;
+  InitialParticles init;
+  std::vector<double> u;
+};
+
+// A disordered block of more than kParallelThreshold particles.
+Setup make_setup(const Case &c, unsigned seed)
+{
+  Setup s;
+  s.layout = StateLayout::make(c.g, c.continuity, c.strength);
+  s.opt.geometry = c.g;
+  s.opt.h = 1.0;
+  s.opt.alpha = 1.0;
+  s.opt.beta = 2.0;
+  s.opt.g1 = c.g1;
+  s.opt.g2 = c.g2;
+  s.opt.hoop_self_force = c.hoop;
+  s.materials = {c.strength ? copper() : test::ideal_gas()};
+  Body body;
+  body.shape = "rectangle";
+  body.material = s.materials[0].name;
+  body.density = c.strength ? 8.93 : 1.0;
+  body.energy = 1.0;
+  const int dim = dimension(c.g);
+  double Z = 25.0 * c.scale;
+  if (dim == 1) {
+    body.particles_per_h = 2.0;
+    body.lo = {0.0};
+    body.hi = {2600.0 * c.scale};
+  } else if (dim == 2) {
+    body.particles_per_h = 1.5;
+    const double r0 = is_cylindrical(c.g) ? 0.0 : -25.0;
+    body.lo = {r0, c.mirror ? 0.0 : -Z};
+    body.hi = {r0 + 50.0 * c.scale, c.mirror ? 2 * Z : Z};
+  } else {
+    body.particles_per_h = 1.0;
+    body.lo = {-9.0, -9.0, c.mirror ? 0.0 : -Z};
+    body.hi = {9.0, 9.0, c.mirror ? 2 * Z : Z};
+  }
+  if (c.periodic) {
+    s.opt.periodic_z = true;
+    s.opt.periodic_zmin = -Z;
+    s.opt.periodic_zmax = Z;
+  }
+  if (c.mirror) {
+    s.opt.mirror_z = true;
+    s.opt.mirror_z0 = 0.0;
+  }
+  s.init = make_particles({body}, s.layout, s.opt.h, {s.materials[0].name}, s.opt);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const StateLayout &L = s.layout;
+  s.u = s.init.state;
+  for (int i = 0; i < s.init.constants.size(); ++i) {
+    double *ui = &s.u[size_t(L.nfields) * i];
+    test::disorder_particle(ui, L, 0.3 / body.particles_per_h, rng, U);
+    // A few rings through the axis (r < 0 within a step: folded by the model).
+    if (is_cylindrical(c.g) && i % 53 == 0) ui[L.pos] = -ui[L.pos];
+    if (c.mirror) ui[L.pos + L.dim - 1] = std::abs(ui[L.pos + L.dim - 1]);
+  }
+  return s;
+}
+
+struct Result {
+  std::vector<double> f, rho, p, c;
+  StepLimits limits;
+  long pairs;
+};
+
+Result evaluate(const Setup &s, int threads)
+{
+  omp_set_num_threads(threads);
+  SphModel model(s.opt, s.layout, s.materials, s.init.constants);
+  Result r;
+  r.f.assign(s.u.size(), std::nan(""));
+  model.rhs(s.u.data(), r.f.data());
+  r.rho = model.density();
+  r.p = model.pressure();
+  r.c = model.sound_speed();
+  r.limits = model.step_limits();
+  r.pairs = model.pair_count();
+  return r;
+}
+
+bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
+{
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+} // namespace
+
+TEST_CASE("rhs() is bitwise identical on 1, 2 and 3 threads", "[threads]")
+{
+  const int saved = omp_get_max_threads();
+  const Case cases[] = {
+      {"rz gas", Geometry::rz},
+      {"rz gas, heat flux", Geometry::rz, false, true, 0.5, 1.0},
+      {"rz gas, summation density", Geometry::rz, false, false},
+      {"rz gas, periodic z", Geometry::rz, false, true, 0.0, 0.0, true},
+      {"rz gas, mirror z, no hoop term", Geometry::rz, false, true, 0.0, 0.0, false, true, false},
+      {"rz strength", Geometry::rz, true},
+      {"rz strength, heat flux, periodic z", Geometry::rz, true, true, 0.5, 1.0, true},
+      {"rz strength, mirror z", Geometry::rz, true, true, 0.0, 0.0, false, true},
+      {"cyl1d gas, heat flux", Geometry::cyl1d, false, true, 0.5, 1.0},
+      {"planar2d gas, summation density", Geometry::planar2d, false, false},
+      {"cart3d gas, periodic z", Geometry::cart3d, false, true, 0.0, 0.0, true},
+      // Large: the cell order follows the state's axes (> 65536 particles),
+      // and the linear loops run in parallel too (> 131072).
+      {"rz gas, 1.3e5 particles", Geometry::rz, false, true, 0.0, 0.0, false, false, true, 4.9},
+      {"cyl1d gas, 1.6e5 particles", Geometry::cyl1d, false, true, 0.0, 0.0, false, false, true, 31.0},
+  };
+  for (const Case &c : cases) {
+    const Setup s = make_setup(c, 17);
+    INFO(c.name << ": " << s.init.constants.size() << " particles");
+    REQUIRE(s.init.constants.size() > kParallelThreshold);
+    const Result one = evaluate(s, 1);
+    CHECK(one.pairs > 5 * long(s.init.constants.size()));
+    bool finite = true;
+    for (double v : one.f) finite = finite && std::isfinite(v);
+    CHECK(finite);
+    for (int threads : {2, 3}) {
+      INFO(threads << " threads");
+      const Result many = evaluate(s, threads);
+      CHECK(same_bits(one.f, many.f));
+      CHECK(same_bits(one.rho, many.rho));
+      CHECK(same_bits(one.p, many.p));
+      CHECK(same_bits(one.c, many.c));
+      CHECK(one.pairs == many.pairs);
+      CHECK(std::memcmp(&one.limits.courant, &many.limits.courant, sizeof(double)) == 0);
+      CHECK(std::memcmp(&one.limits.force, &many.limits.force, sizeof(double)) == 0);
+      CHECK(one.limits.courant_particle == many.limits.courant_particle);
+      CHECK(one.limits.force_particle == many.limits.force_particle);
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
+TEST_CASE("rhs() does not depend on the order of the particles in the state beyond round-off", "[threads]")
+{
+  // The internal order is the cell order, so a permuted state gives the same
+  // rates up to the order of the sums within a cell (rounding only).
+  const Case c{"rz gas", Geometry::rz};
+  const Setup s = make_setup(c, 5);
+  const int n = s.init.constants.size(), nf = s.layout.nfields;
+  const Result a = evaluate(s, 1);
+  Setup t = s;
+  std::vector<int> perm(n);
+  for (int i = 0; i < n; ++i) perm[i] = n - 1 - i;
+  for (int i = 0; i < n; ++i) {
+    for (int q = 0; q < nf; ++q) t.u[size_t(nf) * i + q] = s.u[size_t(nf) * perm[i] + q];
+    t.init.constants.mass[i] = s.init.constants.mass[perm[i]];
+    t.init.constants.material[i] = s.init.constants.material[perm[i]];
+    t.init.constants.id[i] = s.init.constants.id[perm[i]];
+  }
+  const Result b = evaluate(t, 1);
+  double worst = 0.0, scale = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int q = 0; q < nf; ++q) {
+      const double x = a.f[size_t(nf) * perm[i] + q], y = b.f[size_t(nf) * i + q];
+      worst = std::max(worst, std::abs(x - y));
+      scale = std::max(scale, std::abs(x));
+    }
+  CHECK(worst <= 1e-12 * scale);
+  CHECK(a.pairs == b.pairs);
+}
+
+TEST_CASE("batched ring factors are bit for bit the one-at-a-time ones", "[threads][kernel]")
+{
+  const kernel::RingTable &table = kernel::ring_table();
+  std::mt19937_64 rng(3);
+  std::vector<double> xi;
+  // Both regions, the boundary between them, interval ends, the axis.
+  for (int k = 0; k < 4000; ++k) xi.push_back(std::ldexp(std::uniform_real_distribution<double>(0.0, 1.0)(rng), k % 24 - 6));
+  for (double x : {0.0, -0.0, -1e-300, 1022.999, 1023.0, 1023.0000001, 1e8, 1e300, 1.0, 3.0, 15.0}) xi.push_back(x);
+  std::shuffle(xi.begin(), xi.end(), rng);
+  const int n = static_cast<int>(xi.size());
+  std::vector<double> i0e(n), q1(n), b(n);
+  table.evaluate(n, xi.data(), i0e.data(), q1.data(), b.data());
+  int mismatches = 0;
+  for (int k = 0; k < n; ++k) {
+    const kernel::RingFactors f = table(xi[k]);
+    if (std::memcmp(&f.i0e, &i0e[k], 8) || std::memcmp(&f.q1, &q1[k], 8) || std::memcmp(&f.b, &b[k], 8)) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+}
+
+TEST_CASE("the cell grid finds the same pairs as a direct search, dense or sparse", "[threads][neighbours]")
+{
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(0.0, 20.0);
+  for (int dim : {1, 2, 3}) {
+    for (bool far_debris : {false, true}) {
+      const int n = 600;
+      std::vector<double> x(size_t(dim) * n);
+      for (double &v : x) v = U(rng);
+      if (far_debris) x[0] = 1e6; // a sparse grid: a dense one would have ~1e6^dim / 3^dim cells
+      const double rc = 3.0;
+      PairList pairs;
+      NeighbourSearch search;
+      search.build(dim, n - 50, n, x.data(), rc, pairs);
+      std::vector<std::pair<int, int>> direct;
+      for (int i = 0; i < n - 50; ++i)
+        for (int j = i + 1; j < n; ++j) {
+          double r2 = 0.0;
+          for (int d = 0; d < dim; ++d) r2 += (x[dim * i + d] - x[dim * j + d]) * (x[dim * i + d] - x[dim * j + d]);
+          if (r2 < rc * rc) direct.emplace_back(i, j);
+        }
+      std::vector<std::pair<int, int>> found;
+      for (long k = 0; k < pairs.npairs(); ++k) found.emplace_back(pairs.first_of[k], pairs.partner[k]);
+      INFO("dim " << dim << (far_debris ? " with a far particle" : ""));
+      CHECK(found == direct);
+      std::vector<double> soa(size_t(dim) * n);
+      const double *xs[3] = {nullptr, nullptr, nullptr};
+      for (int d = 0; d < dim; ++d) {
+        for (int i = 0; i < n; ++i) soa[size_t(d) * n + i] = x[dim * i + d];
+        xs[d] = soa.data() + size_t(d) * n;
+      }
+      CellGrid grid;
+      grid.bin(dim, n, xs, rc);
+      if (far_debris || dim < 3) CHECK(grid.dense() == !far_debris);
+      for (int i = 0; i < n - 50; ++i)
+        for (int k = pairs.first_begin[i]; k < pairs.first_begin[i + 1]; ++k) CHECK(pairs.first_of[k] == i);
+    }
+  }
+}
