@@ -119,7 +119,9 @@ PetscErrorCode run_csph(MPI_Comm comm)
   csph::Checkpoint ck;
   const bool restart = !cfg.out.restart.empty();
   if (restart) {
-    PetscCall(csph::read_checkpoint(comm, cfg.out.restart, cfg.layout.signature(), cfg.scene, &ck));
+    // Every rank reads the whole checkpoint (replicated data): any number of
+    // ranks restarts from a checkpoint written on any number.
+    PetscCall(csph::read_checkpoint(PETSC_COMM_SELF, cfg.out.restart, cfg.layout.signature(), cfg.scene, &ck));
     init.constants = ck.constants;
     init.state = ck.state;
   } else {
@@ -160,9 +162,14 @@ PetscErrorCode run_csph(MPI_Comm comm)
   if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, ck.step));
   else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
 
-  PetscCall(PetscPrintf(comm, "csph: scene %s, geometry %s, %d particles, %d fields per particle (%s), h = %g, %d threads\n",
+  PetscMPIInt ranks;
+  PetscCallMPI(MPI_Comm_size(comm, &ranks));
+  PetscCall(PetscPrintf(comm,
+                        "csph: scene %s, geometry %s, %d particles, %d fields per particle (%s), h = %g, %d rank%s x %d "
+                        "thread%s\n",
                         cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), model.size(), cfg.layout.nfields,
-                        cfg.layout.signature().c_str(), cfg.physics.h, omp_get_max_threads()));
+                        cfg.layout.signature().c_str(), cfg.physics.h, (int)ranks, ranks > 1 ? "s" : "",
+                        omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
   const double t0 = MPI_Wtime();
   PetscCall(integrator.run());
   const double wall = MPI_Wtime() - t0;

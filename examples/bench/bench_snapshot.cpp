@@ -2,10 +2,13 @@
 // with continuity density, e.g. the spherical Noh at t = 60, whose
 // compressed core holds most of the pairs): ns per pair of the sweep's
 // parts (search, kernel, interaction) and of the whole evaluation, pairs
-// per particle, on 1 thread and on --threads.
+// per particle, on 1 thread and on --threads; and the balance of the MPI
+// ranks' shares (SphModel::set_partition) for --parts ranks: each share's
+// pairs and right-hand side CPU time, measured one after the other in this
+// one process (so that other work on the machine does not enter the ratio).
 //
 //   bench_snapshot FILE.h5 [--snapshot NAME] [--alpha 2.5] [--beta 2.5]
-//                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--out FILE]
+//                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--parts 2] [--out FILE]
 // Without --snapshot: the last one. h and the geometry (rz) come from the file.
 #include "bench_common.hpp"
 
@@ -111,5 +114,25 @@ int main(int argc, char **argv)
              s.full * ns, best * ns, best_wall * ns);
     if (t == threads) break;
   }
+  const int parts = int(args.num("--parts", 2));
+  omp_set_num_threads(1);
+  rep.line("# shares of %d ranks (1 thread): pairs and rhs CPU time of each, best of %d", parts, repeats);
+  rep.line("%-8s %10s %10s %10s", "share", "particles", "pairs", "rhs_s");
+  double slowest = 0.0, total = 0.0;
+  for (int part = 0; part < parts; ++part) {
+    csph::SphModel model(opt, L, {gas}, c);
+    model.set_partition(part, parts);
+    model.rhs(u.data(), f.data());
+    double best = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+      const double c0 = bench::cpu();
+      model.rhs(u.data(), f.data());
+      best = std::min(best, bench::cpu() - c0);
+    }
+    slowest = std::max(slowest, best);
+    total += best;
+    rep.line("%-8d %10zu %10ld %10.4f", part, model.computed().size(), model.pair_count(), best);
+  }
+  rep.line("# imbalance: slowest share / mean = %.3f", slowest / (total / parts));
   return 0;
 }

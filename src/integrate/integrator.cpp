@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include <petscsf.h>
+
 #include "app/errors.hpp"
 #include "io/checkpoint.hpp"
 #include "physics/diagnostics.hpp"
@@ -59,12 +61,8 @@ PetscErrorCode conservation_monitor(TS ts, PetscInt step, PetscReal t, Vec U, Pe
   Integrator *I = integrator_of(ts);
   const SphModel &model = I->model();
   const double *u;
-  PetscCall(VecGetArrayRead(U, &u));
-  Totals T = conserved_totals(model.layout(), model.constants(), u, model.size());
-  PetscCall(VecRestoreArrayRead(U, &u));
-  double sums[4] = {T.mass, T.axial_momentum, T.kinetic, T.internal};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, PetscObjectComm((PetscObject)ts)));
-  T = {sums[0], sums[1], sums[2], sums[3]};
+  PetscCall(I->gather_state(U, &u)); // the sums in one order on any number of ranks
+  const Totals T = conserved_totals(model.layout(), model.constants(), u, model.size());
   const Totals &T0 = I->first_totals(T);
   const double E0 = T0.energy();
   // Axial momentum relative to the momentum scale sqrt(2 M K) of the run.
@@ -107,23 +105,97 @@ Integrator::~Integrator()
 {
   if (ts_) TSDestroy(&ts_);
   if (U_) VecDestroy(&U_);
+  if (work_) VecDestroy(&work_);
+  if (all_) VecDestroy(&all_);
+  if (gather_) VecScatterDestroy(&gather_);
+  if (rates_sf_) PetscSFDestroy(&rates_sf_);
+  if (particle_type_ != MPI_DATATYPE_NULL) MPI_Type_free(&particle_type_);
 }
 
-void Integrator::evaluate(const double *u, double *f)
+PetscErrorCode Integrator::gather(const double *u)
 {
-  const std::size_t len = nlocal_;
-  if (cache_valid_ && std::memcmp(u, cache_u_.data(), len * sizeof(double)) == 0) {
-    std::memcpy(f, cache_f_.data(), len * sizeof(double));
-    return;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(gather_event_, 0, 0, 0, 0));
+  PetscCall(VecPlaceArray(work_, u));
+  PetscCall(VecScatterBegin(gather_, work_, all_, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(gather_, work_, all_, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecResetArray(work_));
+  const double *a;
+  PetscCall(VecGetArrayRead(all_, &a));
+  full_u_.assign(a, a + full_u_.size());
+  PetscCall(VecRestoreArrayRead(all_, &a));
+  PetscCall(PetscLogEventEnd(gather_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Integrator::gather_state(Vec U, const double **full)
+{
+  PetscFunctionBeginUser;
+  const double *u;
+  PetscCall(VecGetArrayRead(U, &u));
+  PetscCall(gather(u));
+  PetscCall(VecRestoreArrayRead(U, &u));
+  *full = full_u_.data();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Integrator::collect_rates(double *f)
+{
+  PetscFunctionBeginUser;
+  // Leaves: the particles this rank computed, in full_f_; roots: this
+  // rank's slice. Every particle is computed by exactly one rank.
+  PetscCall(PetscLogEventBegin(rates_event_, 0, 0, 0, 0));
+  const std::vector<int> &mine = model_.computed();
+  int changed = !rates_sf_ || mine != rates_sf_particles_;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_LOR, comm_)); // the SF is built collectively
+  if (changed) {
+    if (rates_sf_) PetscCall(PetscSFDestroy(&rates_sf_));
+    rates_sf_particles_ = mine;
+    std::vector<PetscInt> leaves(mine.begin(), mine.end());
+    std::vector<PetscSFNode> roots(mine.size());
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      const int owner = part_.owner(mine[k]);
+      roots[k].rank = owner;
+      roots[k].index = mine[k] - part_.begin[owner];
+    }
+    PetscCall(PetscSFCreate(comm_, &rates_sf_));
+    PetscCall(PetscSFSetGraph(rates_sf_, (PetscInt)part_.count, (PetscInt)leaves.size(), leaves.data(),
+                              PETSC_COPY_VALUES, roots.data(), PETSC_COPY_VALUES));
+    PetscCall(PetscSFSetUp(rates_sf_));
   }
-  PetscLogEventBegin(rhs_event_, 0, 0, 0, 0);
-  model_.rhs(u, f);
-  PetscLogEventEnd(rhs_event_, 0, 0, 0, 0);
+  PetscCall(PetscSFReduceBegin(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
+  PetscCall(PetscSFReduceEnd(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
+  PetscCall(PetscLogEventEnd(rates_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Integrator::evaluate(const double *u, double *f)
+{
+  PetscFunctionBeginUser;
+  PetscCall(gather(u));
+  // Every rank holds the same whole state: the same decision everywhere.
+  if (cache_valid_ && std::memcmp(full_u_.data(), cache_u_.data(), full_u_.size() * sizeof(double)) == 0) {
+    std::memcpy(f, cache_f_.data(), nlocal_ * sizeof(double));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(PetscLogEventBegin(rhs_event_, 0, 0, 0, 0));
+  model_.rhs(full_u_.data(), full_f_.data());
+  PetscCall(collect_rates(f));
+  // The step limits over all ranks: the smallest, at the lowest state index
+  // among equals (as on one rank).
+  const StepLimits &L = model_.step_limits();
+  struct {
+    double value;
+    int index;
+  } lim[3] = {{L.courant, L.courant_particle}, {L.force, L.force_particle}, {L.axis, L.axis_particle}};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lim, 3, MPI_DOUBLE_INT, MPI_MINLOC, comm_));
+  PetscCall(PetscLogEventEnd(rhs_event_, 0, 0, 0, 0));
   ++rhs_evaluations_;
-  cache_u_.assign(u, u + len);
-  cache_f_.assign(f, f + len);
-  cache_limits_ = model_.step_limits();
+  cache_u_ = full_u_;
+  cache_f_.assign(f, f + nlocal_);
+  cache_limits_ = {lim[0].value, lim[1].value, lim[2].value, lim[0].index, lim[1].index, lim[2].index};
   cache_valid_ = true;
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode Integrator::rhs_function(TS ts, PetscReal, Vec U, Vec F, void *)
@@ -135,7 +207,7 @@ PetscErrorCode Integrator::rhs_function(TS ts, PetscReal, Vec U, Vec F, void *)
   PetscCall(VecGetArrayRead(U, &u));
   PetscCall(VecGetArray(F, &f));
   try {
-    I->evaluate(u, f);
+    PetscCall(I->evaluate(u, f));
   } catch (const std::exception &e) {
     PetscCall(VecRestoreArrayRead(U, &u));
     PetscCall(VecRestoreArray(F, &f));
@@ -158,12 +230,12 @@ PetscErrorCode Integrator::stop(const std::string &why, PetscInt step, double t)
   (void)t;
   stop_reason_ = why;
   if (!good_u_.empty()) {
-    scratch_f_.resize(nlocal_);
+    PetscCall(gather(good_u_.data()));
     try {
-      model_.rhs(good_u_.data(), scratch_f_.data());
+      model_.rhs(full_u_.data(), full_f_.data()); // the derived fields of the good state
     } catch (const std::exception &) {
     }
-    PetscCall(write_snapshot(good_u_.data(), good_step_, good_t_, "last good state; run stopped: " + why));
+    PetscCall(write_snapshot(full_u_.data(), good_step_, good_t_, "last good state; run stopped: " + why));
   }
   SETERRQ(comm_, PETSC_ERR_USER, "%s", why.c_str());
 }
@@ -195,7 +267,7 @@ PetscErrorCode Integrator::pre_step(TS ts)
   I->scratch_f_.resize(I->nlocal_);
   std::string failure;
   try {
-    I->evaluate(u, I->scratch_f_.data());
+    PetscCall(I->evaluate(u, I->scratch_f_.data()));
   } catch (const std::exception &e) {
     failure = e.what();
   }
@@ -208,24 +280,28 @@ PetscErrorCode Integrator::pre_step(TS ts)
     // The relative density change of a step, rho / |drho/dt| (continuity
     // density): keeps a particle that flies off its neighbours from
     // overshooting to rho <= 0 within one explicit step.
-    double density_limit = std::numeric_limits<double>::infinity();
-    int density_particle = -1;
+    struct {
+      double value;
+      int index;
+    } density = {std::numeric_limits<double>::infinity(), -1};
     const StateLayout &SL = I->model_.layout();
     if (SL.rho >= 0) {
-      for (int i = 0; i < I->model_.size(); ++i) {
+      for (int i = 0; i < I->part_.count; ++i) { // this rank's slice
         const double rho = I->good_u_[std::size_t(SL.nfields) * i + SL.rho];
         const double rate = std::abs(I->cache_f_[std::size_t(SL.nfields) * i + SL.rho]);
-        if (rate * density_limit > rho) {
-          density_limit = rho / rate;
-          density_particle = i;
+        if (rate * density.value > rho) {
+          density.value = rho / rate;
+          density.index = I->part_.first + i;
         }
       }
     }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &density, 1, MPI_DOUBLE_INT, MPI_MINLOC, I->comm_));
+    const double density_limit = density.value;
+    const int density_particle = density.index;
     const double limits[4] = {sc.courant * L.courant, sc.courant_force * L.force, sc.courant_axis * L.axis,
                               sc.courant_density * density_limit};
     const int which = int(std::min_element(limits, limits + 4) - limits);
-    double stable = limits[which];
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &stable, 1, MPI_DOUBLE, MPI_MIN, I->comm_));
+    const double stable = limits[which]; // the same on every rank
     const int particle[4] = {L.courant_particle, L.force_particle, L.axis_particle, density_particle};
     static const char *names[4] = {"courant", "force", "axis", "density"};
     I->record_ = {step, t, stable, names[which],
@@ -245,7 +321,7 @@ PetscErrorCode Integrator::pre_step(TS ts)
       const auto id_of = [&](int index) { return index >= 0 ? I->model_.constants().id[index] : -1; };
       if (which == 2) { // the axis limit: a ring is about to reach the axis
         const int i = L.axis_particle;
-        const double *u = I->good_u_.data() + std::size_t(I->model_.layout().nfields) * i;
+        const double *u = I->cache_u_.data() + std::size_t(I->model_.layout().nfields) * i; // the whole state
         s << "particle id " << id_of(i) << " reaches the axis (r = " << u[I->model_.layout().pos]
           << ", v_r = " << u[I->model_.layout().vel] << ") at t = " << t
           << " with -csph_axis stop: dt = " << next << " < -csph_dt_min " << sc.dt_min;
@@ -278,35 +354,41 @@ PetscErrorCode Integrator::post_step(TS ts)
     t = I->t_final_;
     PetscCall(TSSetTime(ts, t));
   }
+  // On the whole state, the same on every rank (the checks and the updates
+  // are per particle: each rank then keeps its slice).
   double *u;
   PetscCall(VecGetArray(U, &u));
-  const std::string bad = find_bad_state(I->model_.layout(), I->model_.constants(), u, I->model_.size(), t,
+  PetscCall(I->gather(u));
+  double *full = I->full_u_.data();
+  const std::string bad = find_bad_state(I->model_.layout(), I->model_.constants(), full, I->model_.size(), t,
                                          !I->model_.options().axis_reflect);
   int returned = 0; // particles whose state the step's end changed
-  if (bad.empty()) returned = I->model_.fold_axis(u) + I->model_.return_to_yield(u);
+  if (bad.empty()) returned = I->model_.fold_axis(full) + I->model_.return_to_yield(full);
+  if (returned)
+    std::copy(full + std::size_t(I->part_.first) * I->model_.layout().nfields,
+              full + std::size_t(I->part_.first + I->part_.count) * I->model_.layout().nfields, u);
   PetscCall(VecRestoreArray(U, &u));
   if (!bad.empty()) PetscCall(I->stop(bad, step, t));
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &returned, 1, MPI_INT, MPI_SUM, I->comm_));
   if (returned) PetscCall(TSRestartStep(ts)); // the state changed: no first-same-as-last reuse
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Integrator::write_snapshot(const double *u, PetscInt step, double t, const std::string &note)
+PetscErrorCode Integrator::write_snapshot(const double *u_full, PetscInt step, double t, const std::string &note)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(output_event_, 0, 0, 0, 0));
-  PetscCall(writer_.write(model_, u, step, t, note));
+  PetscCall(writer_.write(model_, part_, u_full, step, t, note));
   PetscCall(PetscLogEventEnd(output_event_, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Integrator::write_checkpoint_now(const double *u, PetscInt step, double t)
+PetscErrorCode Integrator::write_checkpoint_now(const double *u_full, PetscInt step, double t)
 {
   PetscFunctionBeginUser;
   PetscReal dt;
   PetscCall(TSGetTimeStep(ts_, &dt));
   PetscCall(PetscLogEventBegin(output_event_, 0, 0, 0, 0));
-  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, cfg_.scene, u, t, step, dt));
+  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, part_, cfg_.scene, u_full, t, step, dt));
   PetscCall(PetscLogEventEnd(output_event_, 0, 0, 0, 0));
   last_checkpoint_step_ = step;
   PetscFunctionReturn(0);
@@ -324,16 +406,15 @@ PetscErrorCode Integrator::output_monitor(TS ts, PetscInt step, PetscReal t, Vec
     const double *u;
     PetscCall(VecGetArrayRead(U, &u));
     I->scratch_f_.resize(I->nlocal_);
-    I->evaluate(u, I->scratch_f_.data()); // derived fields of this state
-    PetscCall(I->write_snapshot(u, step, t));
+    PetscCall(I->evaluate(u, I->scratch_f_.data())); // derived fields of this state; gathers it
+    PetscCall(I->write_snapshot(I->full_u_.data(), step, t));
     PetscCall(VecRestoreArrayRead(U, &u));
     if (dt_snap > 0) I->next_snapshot_ = next_multiple(t, dt_snap);
   }
   if (ck_due) {
     const double *u;
-    PetscCall(VecGetArrayRead(U, &u));
+    PetscCall(I->gather_state(U, &u));
     PetscCall(I->write_checkpoint_now(u, step, t));
-    PetscCall(VecRestoreArrayRead(U, &u));
     I->next_checkpoint_ = next_multiple(t, dt_ck);
     // A restarted run starts this step afresh; so does the uninterrupted one.
     PetscCall(TSRestartStep(ts));
@@ -350,10 +431,24 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
     PetscCall(PetscClassIdRegister("csph", &id));
     PetscCall(PetscLogEventRegister("RHSEval", id, &rhs_event_));
     PetscCall(PetscLogEventRegister("Output", id, &output_event_));
+    PetscCall(PetscLogEventRegister("StateGather", id, &gather_event_));
+    PetscCall(PetscLogEventRegister("RatesExchange", id, &rates_event_));
   }
   model_.set_profiler(&profiler_);
   const int nf = model_.layout().nfields;
-  nlocal_ = state.size();
+  // Every rank has the whole initial state; it keeps its slice in the Vec.
+  PetscCall(Partition::make(comm, model_.size(), &part_));
+  {
+    PetscMPIInt rank, size;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    model_.set_partition(rank, size);
+  }
+  nlocal_ = std::size_t(part_.count) * nf;
+  PetscCallMPI(MPI_Type_contiguous(nf, MPIU_SCALAR, &particle_type_));
+  PetscCallMPI(MPI_Type_commit(&particle_type_));
+  full_u_.resize(state.size());
+  full_f_.resize(state.size());
   PetscCall(VecCreate(comm, &U_));
   PetscCall(VecSetSizes(U_, (PetscInt)nlocal_, PETSC_DETERMINE));
   PetscCall(VecSetBlockSize(U_, nf));
@@ -362,9 +457,11 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   {
     double *u;
     PetscCall(VecGetArray(U_, &u));
-    std::copy(state.begin(), state.end(), u);
+    std::copy(state.begin() + std::size_t(part_.first) * nf, state.begin() + std::size_t(part_.first) * nf + nlocal_, u);
     PetscCall(VecRestoreArray(U_, &u));
   }
+  PetscCall(VecScatterCreateToAll(U_, &gather_, &all_));
+  PetscCall(VecCreateMPIWithArray(comm, nf, (PetscInt)nlocal_, PETSC_DETERMINE, NULL, &work_));
 
   PetscCall(TSCreate(comm, &ts_));
   PetscCall(TSSetApplicationContext(ts_, this));
@@ -423,11 +520,15 @@ PetscErrorCode Integrator::run()
     PetscCall(VecGetArrayRead(U_, &u));
     if (writer_.last_step() != step) { // the final state is always written
       scratch_f_.resize(nlocal_);
-      evaluate(u, scratch_f_.data());
-      PetscCall(write_snapshot(u, step, t));
+      PetscCall(evaluate(u, scratch_f_.data()));
+      PetscCall(write_snapshot(full_u_.data(), step, t));
     }
-    if (!cfg_.out.checkpoint.empty() && last_checkpoint_step_ != step) PetscCall(write_checkpoint_now(u, step, t));
     PetscCall(VecRestoreArrayRead(U_, &u));
+    if (!cfg_.out.checkpoint.empty() && last_checkpoint_step_ != step) {
+      const double *full;
+      PetscCall(gather_state(U_, &full));
+      PetscCall(write_checkpoint_now(full, step, t));
+    }
   }
   if (reason < 0) {
     std::ostringstream s;

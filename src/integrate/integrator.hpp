@@ -19,6 +19,7 @@
 #include <petscts.h>
 
 #include "app/config.hpp"
+#include "app/partition.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/diagnostics.hpp"
 #include "physics/sph_model.hpp"
@@ -51,6 +52,9 @@ public:
   TS ts() const { return ts_; }
   Vec state() const { return U_; }
   SnapshotWriter &writer() { return writer_; }
+  const Partition &partition() const { return part_; }
+  // The whole state of Vec U (this rank's slice gathered from every rank).
+  PetscErrorCode gather_state(Vec U, const double **full);
 
 private:
   static PetscErrorCode rhs_function(TS ts, PetscReal t, Vec U, Vec F, void *ctx);
@@ -58,10 +62,17 @@ private:
   static PetscErrorCode post_step(TS ts);
   // Snapshots every -csph_snapshot_dt, checkpoints every -csph_checkpoint_dt.
   static PetscErrorCode output_monitor(TS ts, PetscInt step, PetscReal t, Vec U, void *ctx);
-  PetscErrorCode write_checkpoint_now(const double *u, PetscInt step, double t);
-  // f = rhs(u), reusing the last evaluation when u is bitwise the same state.
-  void evaluate(const double *u, double *f);
-  PetscErrorCode write_snapshot(const double *u, PetscInt step, double t, const std::string &note = "");
+  PetscErrorCode write_checkpoint_now(const double *u_full, PetscInt step, double t);
+  // full_u_ = the whole state, from this rank's slice u.
+  PetscErrorCode gather(const double *u);
+  // f = rhs(u) on this rank's slices, reusing the last evaluation when the
+  // whole state is bitwise the same; afterwards full_u_ is the whole state.
+  PetscErrorCode evaluate(const double *u, double *f);
+  // This rank's slice f of the rates in full_f_, each written by the rank
+  // that computed it (PetscSF, MPI_REPLACE).
+  PetscErrorCode collect_rates(double *f);
+  // u_full: the whole state (gathered); each rank writes its slice.
+  PetscErrorCode write_snapshot(const double *u_full, PetscInt step, double t, const std::string &note = "");
   PetscErrorCode stop(const std::string &why, PetscInt step, double t);
   double next_event_time(double t) const;
 
@@ -71,8 +82,14 @@ private:
   TS ts_ = nullptr;
   Vec U_ = nullptr;
   SnapshotWriter writer_;
-  std::size_t nlocal_ = 0;
-  // One cached evaluation: the state, its rate and the step limits.
+  std::size_t nlocal_ = 0; // doubles of this rank's slice of the state
+  // Replicated data: every rank gathers the whole state before evaluating.
+  Partition part_;
+  Vec work_ = nullptr, all_ = nullptr; // a slice to gather from; the whole state
+  VecScatter gather_ = nullptr;
+  std::vector<double> full_u_, full_f_;
+  // One cached evaluation: the whole state, this rank's rates and the
+  // step limits (over all ranks).
   std::vector<double> cache_u_, cache_f_, scratch_f_;
   bool cache_valid_ = false;
   StepLimits cache_limits_;
@@ -102,7 +119,12 @@ public:
 private:
   StepRecord record_;
   PetscEventProfiler profiler_;
-  PetscLogEvent rhs_event_ = 0, output_event_ = 0;
+  PetscLogEvent rhs_event_ = 0, output_event_ = 0, gather_event_ = 0, rates_event_ = 0;
+  // The rates' exchange: rebuilt when the set of particles this rank
+  // computes changes (particles crossing a share boundary).
+  PetscSF rates_sf_ = nullptr;
+  std::vector<int> rates_sf_particles_;
+  MPI_Datatype particle_type_ = MPI_DATATYPE_NULL; // one particle's nfields doubles
 
 public:
   long rhs_evaluations() const { return rhs_evaluations_; }

@@ -47,10 +47,10 @@ PetscErrorCode write_doubles(PetscViewer viewer, MPI_Comm comm, const char *name
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const std::vector<int> &v)
+PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const int *v, PetscInt n)
 {
   PetscFunctionBeginUser;
-  std::vector<PetscInt> w(v.begin(), v.end());
+  std::vector<PetscInt> w(v, v + n);
   IS is;
   PetscCall(ISCreateGeneral(comm, (PetscInt)w.size(), w.data(), PETSC_COPY_VALUES, &is));
   PetscCall(PetscObjectSetName((PetscObject)is, name));
@@ -112,24 +112,23 @@ bool has_hdf5_signature(const std::string &path)
 
 } // namespace
 
-PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const std::string &scene,
-                                const double *u, double t, PetscInt step, double dt)
+PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const Partition &part,
+                                const std::string &scene, const double *u_full, double t, PetscInt step, double dt)
 {
   PetscFunctionBeginUser;
   const StateLayout &L = model.layout();
-  const PetscInt n = model.size();
+  const PetscInt n = part.count, first = part.first; // this rank's slice
   const std::string tmp = path + ".tmp";
   PetscViewer viewer;
   PetscCall(PetscViewerHDF5Open(comm, tmp.c_str(), FILE_MODE_WRITE, &viewer));
   PetscCall(PetscViewerHDF5PushGroup(viewer, "/checkpoint"));
-  PetscCall(write_doubles(viewer, comm, "state", u, n, L.nfields));
-  PetscCall(write_doubles(viewer, comm, "mass", model.constants().mass.data(), n, 1));
-  PetscCall(write_ints(viewer, comm, "material", model.constants().material));
-  PetscCall(write_ints(viewer, comm, "id", model.constants().id));
+  PetscCall(write_doubles(viewer, comm, "state", u_full + std::size_t(first) * L.nfields, n, L.nfields));
+  PetscCall(write_doubles(viewer, comm, "mass", model.constants().mass.data() + first, n, 1));
+  PetscCall(write_ints(viewer, comm, "material", model.constants().material.data() + first, n));
+  PetscCall(write_ints(viewer, comm, "id", model.constants().id.data() + first, n));
   const std::string layout = L.signature();
-  const std::string sum = state_checksum(u, std::size_t(n) * L.nfields);
-  PetscInt ntotal = n;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ntotal, 1, MPIU_INT, MPI_SUM, comm));
+  const std::string sum = state_checksum(u_full, std::size_t(part.total) * L.nfields); // of the whole state
+  PetscInt ntotal = part.total;
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "layout", PETSC_STRING, layout.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "scene", PETSC_STRING, scene.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &t));

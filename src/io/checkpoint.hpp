@@ -15,6 +15,7 @@
 
 #include <petscsys.h>
 
+#include "app/partition.hpp"
 #include "physics/sph_model.hpp"
 
 namespace csph {
@@ -27,11 +28,17 @@ struct Checkpoint {
   std::vector<double> state;
 };
 
-PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const std::string &scene,
-                                const double *u, double t, PetscInt step, double dt);
+// Writes the whole state u_full (each rank its slice of `part`, collectively)
+// to path.tmp, then renames it to path: the previous checkpoint stays whole
+// until the new one is. The checksum is of the whole state, so a checkpoint
+// is the same file whatever the number of ranks that wrote it.
+PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const Partition &part,
+                                const std::string &scene, const double *u_full, double t, PetscInt step, double dt);
 
 // Reads and verifies a checkpoint; throws UserError naming -csph_restart on
 // anything wrong (missing, not HDF5, truncated, wrong layout or scene, bad checksum).
+// With comm = PETSC_COMM_SELF each rank reads the whole state (any number of
+// ranks may restart from any checkpoint).
 PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path, const std::string &expected_layout,
                                const std::string &expected_scene, Checkpoint *ck);
 

@@ -28,12 +28,12 @@ PetscErrorCode write_field(PetscViewer viewer, Vec work, const char *name, const
 
 // Writes a 1-D integer dataset of the global length in the current group;
 // each rank writes its own contiguous slice.
-PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const std::vector<int> &values)
+PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const int *values, int nlocal)
 {
   PetscFunctionBeginUser;
   hid_t file, group;
   PetscCall(PetscViewerHDF5OpenGroup(viewer, NULL, &file, &group));
-  long long local = (long long)values.size(), offset = 0, total = 0;
+  long long local = nlocal, offset = 0, total = 0;
   PetscCallMPI(MPI_Exscan(&local, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm));
   PetscCallMPI(MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, comm));
   PetscMPIInt rank;
@@ -46,7 +46,10 @@ PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, c
   if (dset < 0) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot create dataset %s", name);
   H5Sselect_hyperslab(filespace, H5S_SELECT_SET, &start, NULL, &count, NULL);
   hid_t memspace = H5Screate_simple(1, &count, NULL);
-  herr_t status = H5Dwrite(dset, H5T_NATIVE_INT, memspace, filespace, H5P_DEFAULT, values.data());
+  hid_t transfer = H5Pcreate(H5P_DATASET_XFER); // collective MPI-IO: every rank takes part
+  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
+  herr_t status = H5Dwrite(dset, H5T_NATIVE_INT, memspace, filespace, transfer, values);
+  H5Pclose(transfer);
   H5Sclose(memspace);
   H5Sclose(filespace);
   H5Dclose(dset);
@@ -143,11 +146,13 @@ PetscErrorCode SnapshotWriter::reopen(MPI_Comm comm, const std::string &path, co
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotWriter::write(const SphModel &model, const double *u, PetscInt step, double t, const std::string &note)
+PetscErrorCode SnapshotWriter::write(const SphModel &model, const Partition &part, const double *u_full, PetscInt step,
+                                     double t, const std::string &note)
 {
   PetscFunctionBeginUser;
   const StateLayout &L = model.layout();
-  const int n = model.size(), nf = L.nfields;
+  const int n = part.count, nf = L.nfields, first = part.first; // this rank's slice
+  const double *u = u_full + std::size_t(first) * nf;
   PetscViewer viewer;
   PetscCall(PetscViewerHDF5Open(comm_, path_.c_str(), FILE_MODE_APPEND, &viewer));
   const std::string group = group_name(step);
@@ -170,11 +175,11 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const double *u, Pet
     PetscCall(write_field(viewer, work, name.c_str(), state_field(L.vel + d)));
     fields_.push_back(name);
   }
-  PetscCall(write_field(viewer, work, "rho", model.density().data()));
+  PetscCall(write_field(viewer, work, "rho", model.density().data() + first));
   PetscCall(write_field(viewer, work, "e", state_field(L.e)));
-  PetscCall(write_field(viewer, work, "p", model.pressure().data()));
-  PetscCall(write_field(viewer, work, "c", model.sound_speed().data()));
-  PetscCall(write_field(viewer, work, "mass", model.constants().mass.data()));
+  PetscCall(write_field(viewer, work, "p", model.pressure().data() + first));
+  PetscCall(write_field(viewer, work, "c", model.sound_speed().data() + first));
+  PetscCall(write_field(viewer, work, "mass", model.constants().mass.data() + first));
   for (const char *f : {"rho", "e", "p", "c", "mass"}) fields_.push_back(f);
   if (L.strength) {
     PetscCall(write_field(viewer, work, "s_rr", state_field(L.s_rr)));
@@ -186,8 +191,8 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const double *u, Pet
     for (const char *f : {"s_rr", "s_zz", "s_rz", "s_tt", "eps_p"}) fields_.push_back(f);
   }
   PetscCall(VecDestroy(&work));
-  PetscCall(write_ints(viewer, comm_, "material", model.constants().material));
-  PetscCall(write_ints(viewer, comm_, "id", model.constants().id));
+  PetscCall(write_ints(viewer, comm_, "material", model.constants().material.data() + first, n));
+  PetscCall(write_ints(viewer, comm_, "id", model.constants().id.data() + first, n));
   const PetscReal time = t;
   const PetscInt stepno = step;
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &time));
@@ -195,8 +200,7 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const double *u, Pet
   if (!note.empty()) PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "note", PETSC_STRING, note.c_str()));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerDestroy(&viewer));
-  PetscInt ntotal = n;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ntotal, 1, MPIU_INT, MPI_SUM, comm_));
+  const PetscInt ntotal = part.total;
   written_.push_back({step, t, ntotal});
   last_step_ = step;
   PetscCall(write_xdmf());

@@ -375,19 +375,79 @@ void SphModel::sort_particles(const double *u)
   }
 }
 
+// The extra work of a block starting at sorted index s > 0: its particles'
+// pairs with partners before s (the "seconds" of the sweep), counted as
+// candidates like the forward ones. The particles from s on whose backward
+// stencil reaches below s: a strip about a cutoff wide.
+long SphModel::straddle_cost(int s) const
+{
+  long extra = 0;
+  for (int k = s; k < ntot_; ++k) {
+    int b[CellGrid::kMaxRanges], e[CellGrid::kMaxRanges];
+    const int nr = grid_.backward_ranges(k, b, e);
+    bool reaches = false;
+    for (int r = 0; r < nr; ++r)
+      if (e[r] > b[r] && b[r] < s) {
+        extra += std::min(e[r], s) - b[r];
+        reaches = true;
+      }
+    if (!reaches) break; // the stencils of later cells start later still
+  }
+  return extra;
+}
+
+// Splits [k0, k1) into nb contiguous ranges of about equal work (block_cost_:
+// the forward candidates and per-particle work, plus each range's
+// straddle_cost at its start, re-estimated twice as the boundaries move);
+// appends the boundaries after k0 and k1 to begin (which holds k0).
+void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const
+{
+  const std::vector<long> &cost = block_cost_;
+  std::vector<int> at(nb + 1, k0);
+  at[nb] = k1;
+  std::vector<long> extra(nb, 0);
+  for (int pass = 0; pass < 3; ++pass) {
+    long total = cost[k1] - cost[k0];
+    for (int q = 0; q < nb; ++q) total += extra[q];
+    long before = 0; // the extra work of the ranges before q
+    for (int q = 1; q < nb; ++q) {
+      before += extra[q - 1];
+      const long target = cost[k0] + (total * q) / nb - before;
+      const int b = static_cast<int>(std::lower_bound(cost.begin() + k0, cost.begin() + k1, target) - cost.begin());
+      at[q] = std::min(k1, std::max(b, at[q - 1]));
+    }
+    if (pass == 2) break;
+    for (int q = 0; q < nb; ++q) extra[q] = at[q] > 0 && at[q] < at[q + 1] ? straddle_cost(at[q]) : 0;
+  }
+  begin.insert(begin.end(), at.begin() + 1, at.end());
+}
+
 // Blocks of the sweep: contiguous ranges of the internal order with about
 // the same number of candidate partners. Also the largest candidate count
 // (forward or backward), for the per-thread buffers.
+void SphModel::set_partition(int part, int parts)
+{
+  if (parts < 1 || part < 0 || part >= parts) throw std::invalid_argument("SphModel::set_partition: need 0 <= part < parts");
+  part_ = part;
+  parts_ = parts;
+}
+
+
+// Blocks of the sweep: contiguous ranges of the internal order with about
+// the same number of candidate partners, for the threads; the process's
+// share (set_partition) likewise. Also the largest candidate count (forward
+// or backward), for the per-thread buffers, and the particles computed.
 void SphModel::setup_blocks()
 {
   const int nthreads = omp_get_max_threads();
   const bool parallel = ntot_ > kParallelThreshold && nthreads > 1;
-  int nb = 1;
-  if (parallel) nb = std::max(1, std::min(kBlocksPerThread * nthreads, ntot_ / kMinBlock));
+  auto thread_blocks = [&](int count) {
+    return parallel ? std::max(1, std::min(kBlocksPerThread * nthreads, count / kMinBlock)) : 1;
+  };
   std::vector<long> &cost = block_cost_;
-  cost.resize(nb > 1 ? ntot_ + 1 : 0);
+  cost.resize(ntot_ + 1);
+  cost[0] = 0;
   int most = 0;
-  long total = 0;
   for (int k = 0; k < ntot_; ++k) {
     int b[CellGrid::kMaxRanges], e[CellGrid::kMaxRanges];
     const int nr = grid_.forward_ranges(k, b, e);
@@ -396,17 +456,28 @@ void SphModel::setup_blocks()
     const int nrb = grid_.backward_ranges(k, b, e);
     for (int r = 0; r < nrb; ++r) back += std::max(0, e[r] - b[r]);
     most = std::max(most, std::max(cand, back));
-    total += cand + 8; // + per-particle work
-    if (nb > 1) cost[k + 1] = total;
+    cost[k + 1] = cost[k] + cand + 8; // + per-particle work
   }
   max_candidates_ = most;
-  block_begin_.assign(nb + 1, 0);
-  for (int q = 1; q < nb; ++q) {
-    const long target = (total * q) / nb;
-    block_begin_[q] = static_cast<int>(std::lower_bound(cost.begin(), cost.end(), target) - cost.begin());
-    block_begin_[q] = std::max(block_begin_[q], block_begin_[q - 1]);
+  block_begin_.assign(1, 0);
+  split_balanced(0, ntot_, thread_blocks(ntot_), block_begin_);
+  if (parts_ == 1) {
+    share_begin_ = block_begin_;
+  } else {
+    std::vector<int> shares(1, 0);
+    split_balanced(0, ntot_, parts_, shares);
+    const int s0 = shares[part_], s1 = shares[part_ + 1];
+    share_begin_.assign(1, s0);
+    split_balanced(s0, s1, thread_blocks(s1 - s0), share_begin_);
   }
-  block_begin_[nb] = ntot_;
+  // The share's particles in state order (on one process: 0, 1, ..., n - 1).
+  std::vector<char> &in_share = share_mark_;
+  in_share.assign(n_, 0);
+  for (int k = share_begin_.front(); k < share_begin_.back(); ++k)
+    if (!ghost_[k]) in_share[ext_[k]] = 1;
+  computed_.clear();
+  for (int i = 0; i < n_; ++i)
+    if (in_share[i]) computed_.push_back(i);
   scratch_.resize(nthreads);
 }
 
@@ -505,12 +576,12 @@ template <int Dim> int SphModel::backward_partners(int k, int k0, SweepScratch &
 //     partners js[0..n), added to k's sums and, for the first `split`
 //     (partners in the block), to theirs;
 //   finish(k, a): k's sums are complete.
-template <class Body> long SphModel::sweep(Body &body)
+template <class Body> long SphModel::sweep(Body &body, const std::vector<int> &blocks)
 {
   constexpr int S = Body::kStride;
   constexpr int Dim = Body::kDim;
   acc_.resize(std::size_t(S) * ntot_);
-  const int nb = static_cast<int>(block_begin_.size()) - 1;
+  const int nb = static_cast<int>(blocks.size()) - 1;
   long npairs = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : npairs) if (nb > 1)
   for (int blk = 0; blk < nb; ++blk) {
@@ -519,7 +590,7 @@ template <class Body> long SphModel::sweep(Body &body)
       for (auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand}) a->resize(max_candidates_ + 1);
       s.j.resize(max_candidates_ + 1);
     }
-    const int k0 = block_begin_[blk], k1 = block_begin_[blk + 1];
+    const int k0 = blocks[blk], k1 = blocks[blk + 1];
     double *acc = acc_.data();
     for (int k = k0; k < k1; ++k) body.init(k, acc + std::size_t(S) * k);
     if (k0 > 0) {
@@ -624,15 +695,12 @@ struct Output {
   const StateLayout *layout = nullptr;
   const int *ext = nullptr;
   const signed char *sign = nullptr, *ghost = nullptr;
-  double *rho_out = nullptr, *p_out = nullptr, *c_out = nullptr, *max_mu = nullptr, *accel = nullptr;
+  double *max_mu = nullptr, *accel = nullptr;
 
   // The rates common to every body for sorted particle k: dx/dt = v and
-  // dv/dt = a (back in the state's frame: odd in r), |a|, max |mu|, and
-  // the derived fields rho, p, c. Returns where k's rates go (state order),
-  // nullptr for a ghost.
-  template <int D>
-  double *motion(int k, const double *const *v, const double *a, double max_abs_mu, double rho, double p,
-                 double c) const
+  // dv/dt = a (back in the state's frame: odd in r), |a| and max |mu|.
+  // Returns where k's rates go (state order), nullptr for a ghost.
+  template <int D> double *motion(int k, const double *const *v, const double *a, double max_abs_mu) const
   {
     if (ghost[k]) return nullptr;
     const StateLayout &L = *layout;
@@ -648,9 +716,6 @@ struct Output {
     fi[L.vel] *= sign[k];
     accel[i] = std::sqrt(a2);
     max_mu[i] = max_abs_mu;
-    rho_out[i] = rho;
-    p_out[i] = p;
-    c_out[i] = c;
     return fi;
   }
 };
@@ -914,7 +979,7 @@ template <Geometry G, bool Heat> struct GasBody : BodyBase<G> {
   }
   inline void finish(int k, const double *a) const
   {
-    double *fi = out.template motion<D>(k, B::v, a, a[kMu], rho[k], p[k], c[k]);
+    double *fi = out.template motion<D>(k, B::v, a, a[kMu]);
     if (!fi) return;
     const StateLayout &L = *out.layout;
     const double Dsum = k_.two_h2 * a[kD];
@@ -1060,7 +1125,7 @@ template <bool Heat> struct SolidBody : BodyBase<Geometry::rz> {
   }
   inline void finish(int k, const double *a) const
   {
-    double *fi = out.motion<2>(k, v, a, a[kMu], rho[k], p[k], c[k]);
+    double *fi = out.motion<2>(k, v, a, a[kMu]);
     if (!fi) return;
     const StateLayout &L = *out.layout;
     const double sign = out.sign[k];
@@ -1145,7 +1210,7 @@ template <Geometry G> void SphModel::density_sweep()
   const Kernel kern = make_kernel(opt_, norm_);
   fill_base(body, x_, v_, m_, kern);
   body.rho = rho_.data();
-  pair_count_ = sweep(body);
+  pair_count_ = sweep(body, block_begin_);
   for (int k = 0; k < ntot_; ++k)
     if (ghost_[k]) rho_[k] = rho_[sorted_[ghost_source_[ext_[k] - n_]]];
 }
@@ -1162,9 +1227,6 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
   out.ext = ext_.data();
   out.sign = sign_.data();
   out.ghost = ghost_.data();
-  out.rho_out = rho_out_.data();
-  out.p_out = p_out_.data();
-  out.c_out = c_out_.data();
   out.max_mu = max_mu_.data();
   out.accel = accel_.data();
   if constexpr (Strength) {
@@ -1186,7 +1248,7 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
     body.materials = &materials_;
     body.k_ = co;
     body.out = out;
-    pair_count_ = sweep(body);
+    pair_count_ = sweep(body, share_begin_);
   } else {
     GasBody<G, Heat> body;
     fill_base(body, x_, v_, m_, kern);
@@ -1197,7 +1259,7 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
     body.p = p_.data();
     body.k_ = co;
     body.out = out;
-    pair_count_ = sweep(body);
+    pair_count_ = sweep(body, share_begin_);
   }
 }
 
@@ -1227,6 +1289,13 @@ void SphModel::rhs(const double *u, double *f)
   {
     Timed timer(profiler_, Phase::eos);
     equation_of_state();
+    for (int k = 0; k < ntot_; ++k) // the derived fields of every particle, in state order
+      if (!ghost_[k]) {
+        const int i = ext_[k];
+        rho_out_[i] = rho_[k];
+        p_out_[i] = p_[k];
+        c_out_[i] = c_[k];
+      }
   }
   Timed timer(profiler_, Phase::forces);
   switch (opt_.geometry) {
@@ -1258,23 +1327,22 @@ void SphModel::rhs(const double *u, double *f)
   const double h = opt_.h;
   const int nf = layout_.nfields;
   const bool axis_limit = is_cylindrical(opt_.geometry) && !opt_.axis_reflect;
-  for (int i = 0; i < n_; ++i) {
+  // The smallest of each, at the lowest state index where several are equal
+  // (so that the processes' shares combine to the one-process answer).
+  auto lower = [](double value, int i, double &best, int &at) {
+    if (value < best || (value == best && i < at)) {
+      best = value;
+      at = i;
+    }
+  };
+  for (const int i : computed_) {
     const double ci = c_out_[i];
     const double signal = ci + 0.6 * (opt_.alpha * ci + opt_.beta * max_mu_[i]);
-    if (signal > 0 && h / signal < L.courant) {
-      L.courant = h / signal;
-      L.courant_particle = i;
-    }
-    if (accel_[i] > 0 && std::sqrt(h / accel_[i]) < L.force) {
-      L.force = std::sqrt(h / accel_[i]);
-      L.force_particle = i;
-    }
+    if (signal > 0) lower(h / signal, i, L.courant, L.courant_particle);
+    if (accel_[i] > 0) lower(std::sqrt(h / accel_[i]), i, L.force, L.force_particle);
     if (axis_limit) {
       const double vr = sign_in_[i] * u[std::size_t(nf) * i + layout_.vel];
-      if (vr < 0 && xin_[0][i] / -vr < L.axis) {
-        L.axis = xin_[0][i] / -vr;
-        L.axis_particle = i;
-      }
+      if (vr < 0) lower(xin_[0][i] / -vr, i, L.axis, L.axis_particle);
     }
   }
   limits_ = L;
@@ -1307,12 +1375,12 @@ SphModel::SweepCost SphModel::measure_sweep(int repeats)
     constexpr Geometry G = decltype(geometry)::value;
     SearchBody<G> search;
     fill_base(search, x_, v_, m_, kern);
-    cost.search = best(cost.search_wall, [&] { cost.pairs = sweep(search); });
+    cost.search = best(cost.search_wall, [&] { cost.pairs = sweep(search, block_begin_); });
     DensityBody<G> dens;
     fill_base(dens, x_, v_, m_, kern);
     std::vector<double> rho(ntot_);
     dens.rho = rho.data();
-    cost.kernel = best(cost.kernel_wall, [&] { sweep(dens); });
+    cost.kernel = best(cost.kernel_wall, [&] { sweep(dens, block_begin_); });
   };
   switch (opt_.geometry) {
   case Geometry::cyl1d: measure(std::integral_constant<Geometry, Geometry::cyl1d>{}); break;

@@ -96,8 +96,20 @@ public:
   // f = du/dt at state u; both are n * layout().nfields long.
   void rhs(const double *u, double *f);
 
-  // Of the last rhs(): the limits on the time step and the derived fields
-  // (in the order of the state).
+  // Division of the work over processes (MPI ranks; replicated data): every
+  // process holds the whole state and calls rhs() with it, and the pair
+  // sweep of process `part` of `parts` covers only its share -- one of
+  // `parts` contiguous ranges of the cell order with about the same number
+  // of candidate pairs, a spatial domain -- writing the rates (and taking
+  // the step limits) of the particles in it only. The rates of a particle
+  // are bitwise the same whichever process computes them. Default 0 of 1.
+  void set_partition(int part, int parts);
+  // State indices of the particles whose rates the last rhs() wrote (its
+  // share; every particle when parts = 1), in increasing order.
+  const std::vector<int> &computed() const { return computed_; }
+
+  // Of the last rhs(): the limits on the time step over the particles it
+  // computed, and the derived fields of every particle (state order).
   const StepLimits &step_limits() const { return limits_; }
   const std::vector<double> &density() const { return rho_out_; }
   const std::vector<double> &pressure() const { return p_out_; }
@@ -127,7 +139,7 @@ public:
   std::size_t memory_bytes() const;
 
 private:
-  template <class Body> long sweep(Body &body);
+  template <class Body> long sweep(Body &body, const std::vector<int> &blocks);
   template <int Dim> int forward_partners(int k, SweepScratch &s) const;
   template <int Dim> int backward_partners(int k, int k0, SweepScratch &s) const;
   template <Geometry G, bool Strength, bool Heat> void forces(double *f);
@@ -137,6 +149,8 @@ private:
   void sort_particles(const double *u);
   void cell_axes(int *axes) const;
   void setup_blocks();
+  long straddle_cost(int s) const;
+  void split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const;
   void equation_of_state();
 
   PhysicsOptions opt_;
@@ -169,7 +183,11 @@ private:
   // Stress over density squared, compression positive: sigma/rho^2 (eq. 24).
   std::vector<double> sig_rr_, sig_zz_, sig_rz_, sig_tt_;
   std::vector<double> acc_;       // per sorted particle: the sums of the sweep
-  std::vector<int> block_begin_;  // the sweep's blocks of sorted particles
+  std::vector<int> block_begin_;  // the sweep's blocks of sorted particles (all of them)
+  std::vector<int> share_begin_;  // the blocks of this process's share
+  int part_ = 0, parts_ = 1;      // set_partition
+  std::vector<int> computed_;     // state indices of the share's particles, increasing
+  std::vector<char> share_mark_;  // scratch of setup_blocks
   std::vector<long> block_cost_;  // scratch of setup_blocks
   int max_candidates_ = 0;        // most forward candidates of any particle
   std::vector<SweepScratch> scratch_;

@@ -23,15 +23,28 @@ def options(scene):
     return os.path.join(SOURCE, "options", scene + ".opts")
 
 
-def run(args, timeout=600, check=True, env=None):
-    """Runs csph with the given arguments; returns (returncode, stdout, stderr, seconds)."""
+def mpiexec(ranks):
+    """The launcher prefix for `ranks` MPI ranks (Open MPI; allowed as root,
+    more ranks than cores allowed), or [] for one rank without mpiexec."""
+    if ranks == 1:
+        return []
+    return [os.environ.get("MPIEXEC", "mpiexec"), "--oversubscribe", "-n", str(ranks)]
+
+
+def run(args, timeout=600, check=True, env=None, ranks=1):
+    """Runs csph with the given arguments (on `ranks` MPI ranks through
+    mpiexec when ranks > 1); returns (returncode, stdout, stderr, seconds)."""
     e = dict(os.environ)
     e.setdefault("OMP_NUM_THREADS", "1")
     e.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    if ranks > 1:
+        e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     if env:
         e.update(env)
     t0 = time.time()
-    p = subprocess.run([BIN] + [str(a) for a in args], capture_output=True, text=True, timeout=timeout, env=e)
+    p = subprocess.run(mpiexec(ranks) + [BIN] + [str(a) for a in args], capture_output=True, text=True,
+                       timeout=timeout, env=e)
     dt = time.time() - t0
     if check and p.returncode != 0:
         raise RuntimeError("csph failed (%d): %s\n%s" % (p.returncode, " ".join(map(str, args)), p.stderr[-2000:]))

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include <omp.h>
@@ -173,6 +174,67 @@ TEST_CASE("rhs() is bitwise identical on 1, 2 and 3 threads", "[threads]")
       CHECK(std::memcmp(&one.limits.force, &many.limits.force, sizeof(double)) == 0);
       CHECK(one.limits.courant_particle == many.limits.courant_particle);
       CHECK(one.limits.force_particle == many.limits.force_particle);
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
+TEST_CASE("the shares of 2, 3 and 5 ranks cover every particle once, with the one-process rates bit for bit",
+          "[threads][mpi]")
+{
+  // What mpiexec -n R relies on (SphModel::set_partition): each rank sweeps
+  // its share of the cell order; together the shares compute each particle
+  // exactly once, with the same bits as one process, and the step limits
+  // combine (min, lowest index) to the one-process limits.
+  const int saved = omp_get_max_threads();
+  const Case cases[] = {
+      {"rz gas, mirror z", Geometry::rz, false, true, 0.0, 0.0, false, true},
+      {"rz strength, heat flux, periodic z", Geometry::rz, true, true, 0.5, 1.0, true},
+      {"cart3d gas, summation density", Geometry::cart3d, false, false},
+  };
+  for (const Case &c : cases) {
+    const Setup s = make_setup(c, 23);
+    const int n = s.init.constants.size(), nf = s.layout.nfields;
+    const Result one = evaluate(s, 1);
+    for (int parts : {2, 3, 5}) {
+      INFO(c.name << ", " << parts << " shares");
+      std::vector<int> times_computed(n, 0);
+      std::vector<double> f(s.u.size(), std::nan(""));
+      StepLimits L;
+      L.courant = L.force = std::numeric_limits<double>::infinity();
+      long pairs = 0, smallest_share = n;
+      for (int part = 0; part < parts; ++part) {
+        omp_set_num_threads(part % 2 ? 2 : 1); // threads within a share too
+        SphModel model(s.opt, s.layout, s.materials, s.init.constants);
+        model.set_partition(part, parts);
+        std::vector<double> g(s.u.size(), std::nan(""));
+        model.rhs(s.u.data(), g.data());
+        for (int i : model.computed()) {
+          ++times_computed[i];
+          std::memcpy(&f[size_t(nf) * i], &g[size_t(nf) * i], nf * sizeof(double));
+        }
+        smallest_share = std::min<long>(smallest_share, long(model.computed().size()));
+        pairs += model.pair_count();
+        const StepLimits &M = model.step_limits();
+        if (M.courant < L.courant || (M.courant == L.courant && M.courant_particle < L.courant_particle)) {
+          L.courant = M.courant;
+          L.courant_particle = M.courant_particle;
+        }
+        if (M.force < L.force || (M.force == L.force && M.force_particle < L.force_particle)) {
+          L.force = M.force;
+          L.force_particle = M.force_particle;
+        }
+        CHECK(same_bits(model.density(), one.rho)); // derived fields: every particle on every rank
+        CHECK(same_bits(model.pressure(), one.p));
+      }
+      CHECK(std::all_of(times_computed.begin(), times_computed.end(), [](int t) { return t == 1; }));
+      CHECK(smallest_share > n / (2 * parts)); // the work is divided, not repeated
+      CHECK(same_bits(f, one.f));
+      CHECK(pairs == one.pairs);
+      CHECK(std::memcmp(&L.courant, &one.limits.courant, sizeof(double)) == 0);
+      CHECK(std::memcmp(&L.force, &one.limits.force, sizeof(double)) == 0);
+      CHECK(L.courant_particle == one.limits.courant_particle);
+      CHECK(L.force_particle == one.limits.force_particle);
     }
   }
   omp_set_num_threads(saved);
