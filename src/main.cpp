@@ -5,7 +5,9 @@ static const char help[] =
   "  csph -options_file options/noh-spherical-rz.opts [-csph_h 0.7] [-ts_type ssp] ...\n"
   "The time scheme is PETSc's (-ts_type euler|rk|ssp, -ts_rk_type, -ts_ssp_type); the step\n"
   "is set by the CFL control (-csph_cfl) and optionally by error control (-ts_adapt_type basic).\n"
-  "Monitors: -ts_monitor, -csph_monitor_progress, -csph_monitor_conservation.\n\n";
+  "Monitors: -ts_monitor, -csph_monitor_progress, -csph_monitor_conservation.\n"
+  "Parallel: -csph_threads N (OpenMP) and/or mpiexec -n R csph ...; the answer is the same\n"
+  "bit for bit on any number of threads and ranks, and a checkpoint restarts on any.\n\n";
 
 #include <cstdio>
 #include <fstream>

@@ -149,6 +149,7 @@ PetscErrorCode Integrator::collect_rates(double *f)
   int changed = !rates_sf_ || mine != rates_sf_particles_;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_LOR, comm_)); // the SF is built collectively
   if (changed) {
+    PetscCall(PetscLogEventBegin(graph_event_, 0, 0, 0, 0));
     if (rates_sf_) PetscCall(PetscSFDestroy(&rates_sf_));
     rates_sf_particles_ = mine;
     std::vector<PetscInt> leaves(mine.begin(), mine.end());
@@ -162,6 +163,7 @@ PetscErrorCode Integrator::collect_rates(double *f)
     PetscCall(PetscSFSetGraph(rates_sf_, (PetscInt)part_.count, (PetscInt)leaves.size(), leaves.data(),
                               PETSC_COPY_VALUES, roots.data(), PETSC_COPY_VALUES));
     PetscCall(PetscSFSetUp(rates_sf_));
+    PetscCall(PetscLogEventEnd(graph_event_, 0, 0, 0, 0));
   }
   PetscCall(PetscSFReduceBegin(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
   PetscCall(PetscSFReduceEnd(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
@@ -433,6 +435,7 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
     PetscCall(PetscLogEventRegister("Output", id, &output_event_));
     PetscCall(PetscLogEventRegister("StateGather", id, &gather_event_));
     PetscCall(PetscLogEventRegister("RatesExchange", id, &rates_event_));
+    PetscCall(PetscLogEventRegister("RatesGraph", id, &graph_event_));
   }
   model_.set_profiler(&profiler_);
   const int nf = model_.layout().nfields;

@@ -119,7 +119,7 @@ public:
 private:
   StepRecord record_;
   PetscEventProfiler profiler_;
-  PetscLogEvent rhs_event_ = 0, output_event_ = 0, gather_event_ = 0, rates_event_ = 0;
+  PetscLogEvent rhs_event_ = 0, output_event_ = 0, gather_event_ = 0, rates_event_ = 0, graph_event_ = 0;
   // The rates' exchange: rebuilt when the set of particles this rank
   // computes changes (particles crossing a share boundary).
   PetscSF rates_sf_ = nullptr;

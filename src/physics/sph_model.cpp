@@ -689,7 +689,9 @@ template <Geometry G> struct DensityBody : BodyBase<G> {
   inline void finish(int k, const double *a) const { rho[k] = a[0]; }
 };
 
-// Where the finished rates go (state order).
+// Where the finished rates go: rows of nfields in internal order (each
+// block of the sweep writes its own contiguous rows; SphModel::forces puts
+// them in state order afterwards).
 struct Output {
   double *f = nullptr;
   const StateLayout *layout = nullptr;
@@ -699,13 +701,12 @@ struct Output {
 
   // The rates common to every body for sorted particle k: dx/dt = v and
   // dv/dt = a (back in the state's frame: odd in r), |a| and max |mu|.
-  // Returns where k's rates go (state order), nullptr for a ghost.
+  // Returns where k's rates go, nullptr for a ghost.
   template <int D> double *motion(int k, const double *const *v, const double *a, double max_abs_mu) const
   {
     if (ghost[k]) return nullptr;
     const StateLayout &L = *layout;
-    const int i = ext[k];
-    double *fi = f + std::size_t(L.nfields) * i;
+    double *fi = f + std::size_t(L.nfields) * k;
     double a2 = 0.0;
     for (int d = 0; d < D; ++d) {
       fi[L.pos + d] = v[d][k];
@@ -714,8 +715,8 @@ struct Output {
     }
     fi[L.pos] *= sign[k];
     fi[L.vel] *= sign[k];
-    accel[i] = std::sqrt(a2);
-    max_mu[i] = max_abs_mu;
+    accel[k] = std::sqrt(a2);
+    max_mu[k] = max_abs_mu;
     return fi;
   }
 };
@@ -1221,14 +1222,18 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
   const Coefficients co{h,          2.0 / (h * h), 1.0 / (h * h), 0.5 * (2.0 / (h * h)), opt_.alpha, opt_.beta,
                         opt_.eta * opt_.eta * h * h, opt_.g1,       opt_.g2,               opt_.hoop_self_force};
   const Kernel kern = make_kernel(opt_, norm_);
+  const int nf = layout_.nfields;
+  rates_.resize(std::size_t(nf) * ntot_);
+  accel_k_.resize(ntot_);
+  max_mu_k_.resize(ntot_);
   Output out;
-  out.f = f;
+  out.f = rates_.data();
   out.layout = &layout_;
   out.ext = ext_.data();
   out.sign = sign_.data();
   out.ghost = ghost_.data();
-  out.max_mu = max_mu_.data();
-  out.accel = accel_.data();
+  out.max_mu = max_mu_k_.data();
+  out.accel = accel_k_.data();
   if constexpr (Strength) {
     SolidBody<Heat> body;
     fill_base(body, x_, v_, m_, kern);
@@ -1260,6 +1265,17 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
     body.k_ = co;
     body.out = out;
     pair_count_ = sweep(body, share_begin_);
+  }
+  // The rates in state order, in one pass after the sweep (so that threads
+  // never write to the same cache lines of f).
+  const int k0 = share_begin_.front(), k1 = share_begin_.back();
+#pragma omp parallel for schedule(static) if (k1 - k0 > kParallelThresholdLinear)
+  for (int k = k0; k < k1; ++k) {
+    if (ghost_[k]) continue;
+    const int i = ext_[k];
+    std::copy(rates_.data() + std::size_t(nf) * k, rates_.data() + std::size_t(nf) * (k + 1), f + std::size_t(nf) * i);
+    accel_[i] = accel_k_[k];
+    max_mu_[i] = max_mu_k_[k];
   }
 }
 
@@ -1428,7 +1444,8 @@ std::size_t SphModel::memory_bytes() const
     add(v_[d]);
   }
   for (const auto *a : {&rho_, &e_, &m_, &p_, &c_, &vol_, &s_rr_, &s_zz_, &s_rz_, &sig_rr_, &sig_zz_, &sig_rz_,
-                        &sig_tt_, &acc_, &rho_out_, &p_out_, &c_out_, &max_mu_, &accel_, &ghost_shift_})
+                        &sig_tt_, &acc_, &rho_out_, &p_out_, &c_out_, &max_mu_, &accel_, &ghost_shift_, &rates_,
+                        &accel_k_, &max_mu_k_})
     add(*a);
   add(sign_in_);
   add(sign_);

@@ -183,6 +183,7 @@ private:
   // Stress over density squared, compression positive: sigma/rho^2 (eq. 24).
   std::vector<double> sig_rr_, sig_zz_, sig_rz_, sig_tt_;
   std::vector<double> acc_;       // per sorted particle: the sums of the sweep
+  std::vector<double> rates_, accel_k_, max_mu_k_; // the sweep's results in internal order
   std::vector<int> block_begin_;  // the sweep's blocks of sorted particles (all of them)
   std::vector<int> share_begin_;  // the blocks of this process's share
   int part_ = 0, parts_ = 1;      // set_partition
