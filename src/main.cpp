@@ -172,6 +172,13 @@ PetscErrorCode run_csph(MPI_Comm comm)
                         cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), model.size(), cfg.layout.nfields,
                         cfg.layout.signature().c_str(), cfg.physics.h, (int)ranks, ranks > 1 ? "s" : "",
                         omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
+  if (csph::is_cylindrical(cfg.physics.geometry)) {
+    if (cfg.physics.exact_bessel)
+      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: exact (Boost.Math, -csph_exact_bessel)\n"));
+    else
+      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
+                            csph::kernel::ring_table().measured_max_relative_error()));
+  }
   const double t0 = MPI_Wtime();
   PetscCall(integrator.run());
   const double wall = MPI_Wtime() - t0;

@@ -171,6 +171,35 @@ PetscErrorCode Integrator::collect_rates(double *f)
   PetscFunctionReturn(0);
 }
 
+// The ranks' shares of the next sweep from the measured times of this one:
+// a rank that took longer than the mean gets less (f_q *= sqrt(mean / t_q),
+// damped against the noise of a shared machine, kept within [1/2, 2] of an
+// equal share). Every rank computes the same fractions from the same
+// gathered times. The shares never change the answer, only who computes it.
+PetscErrorCode Integrator::rebalance()
+{
+  PetscFunctionBeginUser;
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm_, &size));
+  if (size == 1) PetscFunctionReturn(0);
+  std::vector<double> seconds(size);
+  const double mine = model_.sweep_seconds();
+  PetscCallMPI(MPI_Allgather(&mine, 1, MPI_DOUBLE, seconds.data(), 1, MPI_DOUBLE, comm_));
+  double mean = 0.0;
+  for (double t : seconds) mean += t / size;
+  if (!(mean > 0)) PetscFunctionReturn(0);
+  std::vector<double> f = model_.share_fractions();
+  double sum = 0.0;
+  for (int q = 0; q < size; ++q) {
+    f[q] *= std::sqrt(mean / std::max(seconds[q], 1e-3 * mean));
+    f[q] = std::min(2.0 / size, std::max(0.5 / size, f[q]));
+    sum += f[q];
+  }
+  for (double &x : f) x /= sum;
+  model_.set_share_fractions(f);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Integrator::evaluate(const double *u, double *f)
 {
   PetscFunctionBeginUser;
@@ -191,6 +220,7 @@ PetscErrorCode Integrator::evaluate(const double *u, double *f)
     int index;
   } lim[3] = {{L.courant, L.courant_particle}, {L.force, L.force_particle}, {L.axis, L.axis_particle}};
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lim, 3, MPI_DOUBLE_INT, MPI_MINLOC, comm_));
+  PetscCall(rebalance());
   PetscCall(PetscLogEventEnd(rhs_event_, 0, 0, 0, 0));
   ++rhs_evaluations_;
   cache_u_ = full_u_;

@@ -71,6 +71,8 @@ private:
   // This rank's slice f of the rates in full_f_, each written by the rank
   // that computed it (PetscSF, MPI_REPLACE).
   PetscErrorCode collect_rates(double *f);
+  // Shifts work between the ranks' shares towards equal sweep times.
+  PetscErrorCode rebalance();
   // u_full: the whole state (gathered); each rank writes its slice.
   PetscErrorCode write_snapshot(const double *u_full, PetscInt step, double t, const std::string &note = "");
   PetscErrorCode stop(const std::string &why, PetscInt step, double t);

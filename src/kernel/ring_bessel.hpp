@@ -61,8 +61,8 @@ public:
   // registers where both lie in the same region).
   void evaluate(int n, const double *xi, double *i0e, double *q1, double *b) const;
   // Largest relative error against ring_factors_exact, measured at build
-  // time over a dense sample of [0, 1e8] and decades up to 1e300 (reported by
-  // -csph_bessel_info).
+  // time over a dense sample of [0, 1e8] and decades up to 1e300 (csph
+  // prints it at start-up).
   double measured_max_relative_error() const { return max_rel_error_; }
 
 private:

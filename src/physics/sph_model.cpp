@@ -398,9 +398,10 @@ long SphModel::straddle_cost(int s) const
 
 // Splits [k0, k1) into nb contiguous ranges of about equal work (block_cost_:
 // the forward candidates and per-particle work, plus each range's
-// straddle_cost at its start, re-estimated twice as the boundaries move);
-// appends the boundaries after k0 and k1 to begin (which holds k0).
-void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const
+// straddle_cost at its start, re-estimated twice as the boundaries move),
+// or of the given fractions of it; appends the boundaries after k0 and k1
+// to begin (which holds k0).
+void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin, const std::vector<double> *fractions) const
 {
   const std::vector<long> &cost = block_cost_;
   std::vector<int> at(nb + 1, k0);
@@ -409,10 +410,12 @@ void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) c
   for (int pass = 0; pass < 3; ++pass) {
     long total = cost[k1] - cost[k0];
     for (int q = 0; q < nb; ++q) total += extra[q];
-    long before = 0; // the extra work of the ranges before q
+    long before = 0;     // the extra work of the ranges before q
+    double share = 0.0;  // the fraction of the work before q
     for (int q = 1; q < nb; ++q) {
       before += extra[q - 1];
-      const long target = cost[k0] + (total * q) / nb - before;
+      share += fractions ? (*fractions)[q - 1] : 1.0 / nb;
+      const long target = cost[k0] + static_cast<long>(double(total) * share) - before;
       const int b = static_cast<int>(std::lower_bound(cost.begin() + k0, cost.begin() + k1, target) - cost.begin());
       at[q] = std::min(k1, std::max(b, at[q - 1]));
     }
@@ -430,6 +433,13 @@ void SphModel::set_partition(int part, int parts)
   if (parts < 1 || part < 0 || part >= parts) throw std::invalid_argument("SphModel::set_partition: need 0 <= part < parts");
   part_ = part;
   parts_ = parts;
+  share_fractions_.assign(parts, 1.0 / parts);
+}
+
+void SphModel::set_share_fractions(const std::vector<double> &fractions)
+{
+  if (int(fractions.size()) != parts_) throw std::invalid_argument("SphModel::set_share_fractions: one per part");
+  share_fractions_ = fractions;
 }
 
 
@@ -465,7 +475,7 @@ void SphModel::setup_blocks()
     share_begin_ = block_begin_;
   } else {
     std::vector<int> shares(1, 0);
-    split_balanced(0, ntot_, parts_, shares);
+    split_balanced(0, ntot_, parts_, shares, &share_fractions_);
     const int s0 = shares[part_], s1 = shares[part_ + 1];
     share_begin_.assign(1, s0);
     split_balanced(s0, s1, thread_blocks(s1 - s0), share_begin_);
@@ -1314,6 +1324,7 @@ void SphModel::rhs(const double *u, double *f)
       }
   }
   Timed timer(profiler_, Phase::forces);
+  const double sweep_start = omp_get_wtime();
   switch (opt_.geometry) {
   case Geometry::cyl1d:
     if (heat) forces<Geometry::cyl1d, false, true>(f);
@@ -1337,6 +1348,7 @@ void SphModel::rhs(const double *u, double *f)
     else forces<Geometry::cart3d, false, false>(f);
     break;
   }
+  sweep_seconds_ = omp_get_wtime() - sweep_start;
   // Step limits, in state order.
   StepLimits L;
   L.courant = L.force = L.axis = std::numeric_limits<double>::infinity();

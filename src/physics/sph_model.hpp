@@ -104,6 +104,13 @@ public:
   // the step limits) of the particles in it only. The rates of a particle
   // are bitwise the same whichever process computes them. Default 0 of 1.
   void set_partition(int part, int parts);
+  // The fraction of the estimated work each share gets (default equal; the
+  // TS glue corrects it from the measured sweep times, so that the ranks
+  // finish together). Any fractions give the same rates, bit for bit.
+  void set_share_fractions(const std::vector<double> &fractions);
+  const std::vector<double> &share_fractions() const { return share_fractions_; }
+  // Wall time of the last rhs()'s force sweep (this share).
+  double sweep_seconds() const { return sweep_seconds_; }
   // State indices of the particles whose rates the last rhs() wrote (its
   // share; every particle when parts = 1), in increasing order.
   const std::vector<int> &computed() const { return computed_; }
@@ -150,7 +157,8 @@ private:
   void cell_axes(int *axes) const;
   void setup_blocks();
   long straddle_cost(int s) const;
-  void split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const;
+  void split_balanced(int k0, int k1, int nb, std::vector<int> &begin,
+                      const std::vector<double> *fractions = nullptr) const;
   void equation_of_state();
 
   PhysicsOptions opt_;
@@ -187,6 +195,8 @@ private:
   std::vector<int> block_begin_;  // the sweep's blocks of sorted particles (all of them)
   std::vector<int> share_begin_;  // the blocks of this process's share
   int part_ = 0, parts_ = 1;      // set_partition
+  std::vector<double> share_fractions_{1.0};
+  double sweep_seconds_ = 0.0;
   std::vector<int> computed_;     // state indices of the share's particles, increasing
   std::vector<char> share_mark_;  // scratch of setup_blocks
   std::vector<long> block_cost_;  // scratch of setup_blocks

@@ -332,8 +332,9 @@ TEST_CASE("RingTable reproduces ring_factors_exact on [0, 1e8] and at 1e12, "
   for (double x : {1022.5, 1023.0, 1023.5, 1024.0, 1e8, 1e12, 1e300})
     xs.push_back(x);
 
-  // Achieved: 1.2e-15 (q1 near xi = 7), 4.5e-16 (i0e, b); bound = 5 x that.
-  constexpr double kBound = 6e-15;
+  // Achieved (degree 6 on 640 intervals): 3.9e-16 (q1 near xi = 7.3, i0e
+  // at 7852), 2.6e-16 (b); bound = 5 x that.
+  constexpr double kBound = 2e-15;
   std::array<double, 3> worst{};
   std::array<double, 3> worst_x{};
   for (double x : xs) {

@@ -179,7 +179,7 @@ TEST_CASE("rhs() is bitwise identical on 1, 2 and 3 threads", "[threads]")
   omp_set_num_threads(saved);
 }
 
-TEST_CASE("the shares of 2, 3 and 5 ranks cover every particle once, with the one-process rates bit for bit",
+TEST_CASE("the shares of 2, 3 and 5 ranks, even or not, cover every particle once, with the one-process rates bit for bit",
           "[threads][mpi]")
 {
   // What mpiexec -n R relies on (SphModel::set_partition): each rank sweeps
@@ -196,8 +196,10 @@ TEST_CASE("the shares of 2, 3 and 5 ranks cover every particle once, with the on
     const Setup s = make_setup(c, 23);
     const int n = s.init.constants.size(), nf = s.layout.nfields;
     const Result one = evaluate(s, 1);
-    for (int parts : {2, 3, 5}) {
-      INFO(c.name << ", " << parts << " shares");
+    for (int parts : {2, 3, 5, -3}) { // -3: three uneven shares (what rebalancing does)
+      const bool uneven = parts < 0;
+      parts = std::abs(parts);
+      INFO(c.name << ", " << parts << (uneven ? " uneven" : "") << " shares");
       std::vector<int> times_computed(n, 0);
       std::vector<double> f(s.u.size(), std::nan(""));
       StepLimits L;
@@ -207,6 +209,7 @@ TEST_CASE("the shares of 2, 3 and 5 ranks cover every particle once, with the on
         omp_set_num_threads(part % 2 ? 2 : 1); // threads within a share too
         SphModel model(s.opt, s.layout, s.materials, s.init.constants);
         model.set_partition(part, parts);
+        if (uneven) model.set_share_fractions({0.15, 0.6, 0.25});
         std::vector<double> g(s.u.size(), std::nan(""));
         model.rhs(s.u.data(), g.data());
         for (int i : model.computed()) {
@@ -228,7 +231,7 @@ TEST_CASE("the shares of 2, 3 and 5 ranks cover every particle once, with the on
         CHECK(same_bits(model.pressure(), one.p));
       }
       CHECK(std::all_of(times_computed.begin(), times_computed.end(), [](int t) { return t == 1; }));
-      CHECK(smallest_share > n / (2 * parts)); // the work is divided, not repeated
+      CHECK(smallest_share > n / (uneven ? 10 : 2 * parts)); // the work is divided, not repeated
       CHECK(same_bits(f, one.f));
       CHECK(pairs == one.pairs);
       CHECK(std::memcmp(&L.courant, &one.limits.courant, sizeof(double)) == 0);
