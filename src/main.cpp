@@ -174,7 +174,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
                         omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
   if (csph::is_cylindrical(cfg.physics.geometry)) {
     if (cfg.physics.exact_bessel)
-      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: exact (Boost.Math, -csph_exact_bessel)\n"));
+      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: exact (Boost.Math, -csph_bessel exact)\n"));
     else
       PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
                             csph::kernel::ring_table().measured_max_relative_error()));
