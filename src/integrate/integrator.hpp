@@ -12,6 +12,15 @@
 // With -ts_adapt_type basic (embedded RK pairs) the error-based proposal is
 // used but never above the CFL limit. PETSc's -ts_adapt_type cfl is broken
 // in PETSc 3.18 (see docs) and refused.
+//
+// On R MPI ranks (app/partition.hpp, README "Threads, MPI ranks,
+// clusters"): the Vec holds each rank's block of particles; before the
+// model is called the whole state is gathered on every rank, the model
+// computes the rates of its spatial share, and a PetscSF returns them to
+// the owning ranks. Everything the glue decides from the state (step
+// limits, detectors, the axis fold, radial return) is decided on the whole
+// state or combined exactly (MPI_MINLOC), so every rank decides the same
+// and the answer is bitwise the one-rank answer.
 #pragma once
 #include <string>
 #include <vector>
