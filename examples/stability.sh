@@ -14,11 +14,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/stability}
 [ $# -gt 0 ] && shift
-bin=${CSPH_BIN:-build/csph}
-if [ ! -x "$bin" ]; then
-  bash examples/setup.sh
-  bin=build/csph
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+source examples/csph_binary.sh
 /usr/bin/python3 python/stability.py --out "$out" --bin "$bin" "$@"
 echo "stability: table $out/stability.md, every probe in $out/stability_runs.csv"

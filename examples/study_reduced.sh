@@ -15,12 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/study}
 [ $# -gt 0 ] && shift
-bin=${CSPH_BIN:-build/csph}
-if [ ! -x "$bin" ]; then
-  bash examples/setup.sh
-  bin=build/csph
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+source examples/csph_binary.sh
 /usr/bin/python3 python/study.py --matrix reduced --out "$out" --bin "$bin" --threads 1 "$@"
 echo "study_reduced: CSV $out/study.csv"
 echo "study_reduced: plots $out/l1_vs_wall.png $out/l1_vs_work.png $out/l1_vs_cfl.png"

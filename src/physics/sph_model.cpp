@@ -46,7 +46,8 @@
 //    block first, before its own pairs, in the same order and with the
 //    same operations), so blocks never write each other's sums.
 // 4. The sums of a particle are complete once the sweep has passed it:
-//    the rates are written to f at its state index right away.
+//    its rates are written right away, in internal order (each block to its
+//    own rows), and put in state order in one pass after the sweep.
 //
 // Against the original pair list (std::sort of the cells, binary searches,
 // a stored kernel per pair, forces gathered per particle with every pair
@@ -705,7 +706,6 @@ template <Geometry G> struct DensityBody : BodyBase<G> {
 struct Output {
   double *f = nullptr;
   const StateLayout *layout = nullptr;
-  const int *ext = nullptr;
   const signed char *sign = nullptr, *ghost = nullptr;
   double *max_mu = nullptr, *accel = nullptr;
 
@@ -1239,7 +1239,6 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
   Output out;
   out.f = rates_.data();
   out.layout = &layout_;
-  out.ext = ext_.data();
   out.sign = sign_.data();
   out.ghost = ghost_.data();
   out.max_mu = max_mu_k_.data();

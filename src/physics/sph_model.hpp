@@ -121,7 +121,7 @@ public:
   const std::vector<double> &density() const { return rho_out_; }
   const std::vector<double> &pressure() const { return p_out_; }
   const std::vector<double> &sound_speed() const { return c_out_; }
-  long pair_count() const { return pair_count_; } // pairs closer than the cutoff (owned-owned and owned-ghost)
+  long pair_count() const { return pair_count_; } // pairs closer than the cutoff (owned-owned and owned-ghost) of this share
 
   // Apply the yield condition to the state after a step (radial return);
   // returns the number of particles returned to the yield surface.
