@@ -121,8 +121,8 @@ PetscErrorCode run_csph(MPI_Comm comm)
   csph::Checkpoint ck;
   const bool restart = !cfg.out.restart.empty();
   if (restart) {
-    // Every rank reads the whole checkpoint (replicated data): any number of
-    // ranks restarts from a checkpoint written on any number.
+    // Every rank reads the whole checkpoint and keeps its share (setup):
+    // any number of ranks restarts from a checkpoint written on any number.
     PetscCall(csph::read_checkpoint(PETSC_COMM_SELF, cfg.out.restart, cfg.layout.signature(), cfg.scene, &ck));
     init.constants = ck.constants;
     init.state = ck.state;
@@ -130,11 +130,15 @@ PetscErrorCode run_csph(MPI_Comm comm)
     init = csph::make_particles(cfg.bodies, cfg.layout, cfg.physics.h, cfg.material_names(), cfg.physics);
   }
   csph::SphModel model(cfg.physics, cfg.layout, cfg.materials, init.constants);
+  if (restart && ck.cell_axes[0] >= 0) model.set_cell_axes(ck.cell_axes); // the order of the sums continues
 
   PetscBool help = PETSC_FALSE;
   PetscCall(PetscOptionsHasHelp(NULL, &help));
   csph::Integrator integrator(cfg, model);
   PetscCall(integrator.setup(comm, init.state, restart ? ck.time : 0.0, restart ? ck.step : 0, restart ? ck.dt : 0.0));
+  const PetscInt restart_step = restart ? ck.step : 0;
+  init = csph::InitialParticles(); // each rank keeps only its share from here on
+  ck = csph::Checkpoint();
   if (help) PetscFunctionReturn(0);
   PetscCall(check_unused_options(cfg));
   for (const std::string &f : options_files) {
@@ -161,7 +165,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   std::string names;
   for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
   const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names};
-  if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, ck.step));
+  if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step));
   else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
 
   PetscMPIInt ranks;
@@ -169,7 +173,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscCall(PetscPrintf(comm,
                         "csph: scene %s, geometry %s, %d particles, %d fields per particle (%s), h = %g, %d rank%s x %d "
                         "thread%s\n",
-                        cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), model.size(), cfg.layout.nfields,
+                        cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), integrator.total_particles(), cfg.layout.nfields,
                         cfg.layout.signature().c_str(), cfg.physics.h, (int)ranks, ranks > 1 ? "s" : "",
                         omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
   if (csph::is_cylindrical(cfg.physics.geometry)) {
@@ -188,7 +192,13 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscCall(TSGetTime(integrator.ts(), &t));
   PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps, %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s\n",
                         (double)t, (int)steps, integrator.rhs_evaluations(), wall,
-                        wall > 0 ? double(model.size()) * steps / wall : 0.0, cfg.out.output.c_str()));
+                        wall > 0 ? double(integrator.total_particles()) * steps / wall : 0.0, cfg.out.output.c_str()));
+  if (ranks > 1) {
+    std::string held;
+    PetscCall(integrator.distribution().summary(&held));
+    PetscCall(PetscPrintf(comm, "csph: %s; %ld migrations between the ranks\n", held.c_str(),
+                          integrator.distribution().migrations()));
+  }
   PetscFunctionReturn(0);
 }
 

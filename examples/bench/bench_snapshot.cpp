@@ -3,9 +3,10 @@
 // compressed core holds most of the pairs): ns per pair of the sweep's
 // parts (search, kernel, interaction) and of the whole evaluation, pairs
 // per particle, on 1 thread and on --threads; and the balance of the MPI
-// ranks' shares (SphModel::set_partition) for --parts ranks: each share's
-// pairs and right-hand side CPU time, measured one after the other in this
-// one process (so that other work on the machine does not enter the ratio).
+// ranks' slabs (integrate/distribution.hpp) for --parts ranks: each one's
+// particles held (share + halo), pairs and right-hand side CPU time,
+// measured one after the other in this one process (so that other work on
+// the machine does not enter the ratio).
 //
 //   bench_snapshot FILE.h5 [--snapshot NAME] [--alpha 2.5] [--beta 2.5]
 //                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--parts 2] [--out FILE]
@@ -114,24 +115,54 @@ int main(int argc, char **argv)
              s.full * ns, best * ns, best_wall * ns);
     if (t == threads) break;
   }
+  // The slabs of R ranks as the distribution places them (equal work per
+  // slab from the rows' pair work), each rank's share + halo evaluated on
+  // its own, one after the other (so that other work on the machine does
+  // not enter the ratio).
   const int parts = int(args.num("--parts", 2));
   omp_set_num_threads(1);
-  rep.line("# shares of %d ranks (1 thread): pairs and rhs CPU time of each, best of %d", parts, repeats);
-  rep.line("%-8s %10s %10s %10s", "share", "particles", "pairs", "rhs_s");
+  csph::SphModel whole(opt, L, {gas}, c);
+  csph::SphModel::Domain frame;
+  whole.point_bounds(u.data(), n, frame.frame.lo, frame.frame.hi);
+  whole.set_domain(frame);
+  whole.rhs(u.data(), f.data());
+  const int slow = whole.cell_axes()[L.dim - 1];
+  std::vector<double> work(std::size_t(whole.rows()(frame.frame.hi[slow]) + 1), 0.0);
+  whole.add_row_costs(0.0, 1.0, work);
+  const std::vector<double> bounds = csph::slab_bounds(whole.rows(), work, 1.0, std::vector<double>(parts, 1.0 / parts));
+  std::vector<int> offset, need;
+  whole.halo_parts(u.data(), n, bounds, 0, offset, need);
+  rep.line("# slabs of %d ranks (1 thread): particles held (share + halo), computed, pairs, rhs CPU time; best of %d", parts, repeats);
+  rep.line("%-8s %10s %10s %10s %10s", "slab", "held", "computed", "pairs", "rhs_s");
   double slowest = 0.0, total = 0.0;
   for (int part = 0; part < parts; ++part) {
-    csph::SphModel model(opt, L, {gas}, c);
-    model.set_partition(part, parts);
-    model.rhs(u.data(), f.data());
+    csph::ParticleConstants pc;
+    std::vector<double> up;
+    for (int i = 0; i < n; ++i)
+      if (std::find(need.begin() + offset[i], need.begin() + offset[i + 1], part) != need.begin() + offset[i + 1]) {
+        pc.mass.push_back(c.mass[i]);
+        pc.material.push_back(c.material[i]);
+        pc.id.push_back(c.id[i]);
+        up.insert(up.end(), u.begin() + std::size_t(L.nfields) * i, u.begin() + std::size_t(L.nfields) * (i + 1));
+      }
+    const std::size_t held = pc.mass.size();
+    csph::SphModel model(opt, L, {gas}, std::move(pc));
+    model.set_cell_axes(whole.cell_axes());
+    csph::SphModel::Domain d = frame;
+    d.share_begin = bounds[part];
+    d.share_end = bounds[part + 1];
+    model.set_domain(d);
+    std::vector<double> fp(up.size());
+    model.rhs(up.data(), fp.data());
     double best = 1e300;
     for (int k = 0; k < repeats; ++k) {
       const double c0 = bench::cpu();
-      model.rhs(u.data(), f.data());
+      model.rhs(up.data(), fp.data());
       best = std::min(best, bench::cpu() - c0);
     }
     slowest = std::max(slowest, best);
     total += best;
-    rep.line("%-8d %10zu %10ld %10.4f", part, model.computed().size(), model.pair_count(), best);
+    rep.line("%-8d %10zu %10zu %10ld %10.4f", part, held, model.computed().size(), model.pair_count(), best);
   }
   rep.line("# imbalance: slowest share / mean = %.3f", slowest / (total / parts));
   return 0;

@@ -1,9 +1,8 @@
-// How the particles are divided over the MPI ranks (replicated data; see
-// README "Running on several ranks"). Every rank holds the whole state; rank
-// p owns the particles [first, first + count) of the state Vec -- a
-// contiguous block of the scene's lattice order -- for the time integrator's
-// vector operations, the post-step updates and the HDF5 slices it writes;
-// the pair sweep is divided by space instead (SphModel::set_partition).
+// The natural order of the particles: rank p holds the block [first,
+// first + count) of state indices for output (snapshots and checkpoints are
+// written in state order, the same file whatever the number of ranks). The
+// time integrator's own distribution is by spatial domain instead
+// (integrate/distribution.hpp).
 #pragma once
 #include <vector>
 
@@ -13,9 +12,18 @@ namespace csph {
 
 struct Partition {
   int first = 0, count = 0, total = 0; // this rank's particles, of total
-  std::vector<int> begin;               // rank q owns [begin[q], begin[q + 1])
-  int owner(int i) const;               // the rank owning particle i
+  std::vector<int> begin;               // rank q holds [begin[q], begin[q + 1])
+  int owner(int i) const;               // the rank holding particle i
   static PetscErrorCode make(MPI_Comm comm, int total, Partition *p);
+};
+
+// This rank's block of the natural order, as written out.
+struct NaturalSlice {
+  const Partition *part = nullptr;
+  const double *u = nullptr;                           // count x nfields: the state
+  const double *rho = nullptr, *p = nullptr, *c = nullptr; // derived fields (snapshots)
+  const double *mass = nullptr;
+  const int *material = nullptr, *id = nullptr;
 };
 
 inline int Partition::owner(int i) const

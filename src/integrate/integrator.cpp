@@ -42,6 +42,7 @@ double wall_seconds()
 PetscErrorCode progress_monitor(TS ts, PetscInt step, PetscReal t, Vec, PetscViewerAndFormat *vf)
 {
   PetscFunctionBeginUser;
+  if (!integrator_of(ts)->first_call(0, step)) PetscFunctionReturn(0);
   PetscReal dt, tmax;
   PetscCall(TSGetTimeStep(ts, &dt));
   PetscCall(TSGetMaxTime(ts, &tmax));
@@ -59,10 +60,9 @@ PetscErrorCode conservation_monitor(TS ts, PetscInt step, PetscReal t, Vec U, Pe
 {
   PetscFunctionBeginUser;
   Integrator *I = integrator_of(ts);
-  const SphModel &model = I->model();
-  const double *u;
-  PetscCall(I->gather_state(U, &u)); // the sums in one order on any number of ranks
-  const Totals T = conserved_totals(model.layout(), model.constants(), u, model.size());
+  if (!I->first_call(2, step)) PetscFunctionReturn(0);
+  Totals T;
+  PetscCall(I->totals(U, &T)); // the sums in one order on any number of ranks
   const Totals &T0 = I->first_totals(T);
   const double E0 = T0.energy();
   // Axial momentum relative to the momentum scale sqrt(2 M K) of the run.
@@ -81,6 +81,7 @@ PetscErrorCode step_monitor(TS ts, PetscInt step, PetscReal t, Vec, PetscViewerA
 {
   PetscFunctionBeginUser;
   Integrator *I = integrator_of(ts);
+  if (!I->first_call(1, step)) PetscFunctionReturn(0);
   const Integrator::StepRecord &rec = I->last_step_record();
   if (step > 0 && rec.step == step - 1)
     PetscCall(PetscViewerASCIIPrintf(vf->viewer, "step %6d t %-14.8g dt %-12.6e cfl_limit %-12.6e %s (%s, particle id %d)\n",
@@ -105,127 +106,36 @@ Integrator::~Integrator()
 {
   if (ts_) TSDestroy(&ts_);
   if (U_) VecDestroy(&U_);
-  if (work_) VecDestroy(&work_);
-  if (all_) VecDestroy(&all_);
-  if (gather_) VecScatterDestroy(&gather_);
-  if (rates_sf_) PetscSFDestroy(&rates_sf_);
-  if (particle_type_ != MPI_DATATYPE_NULL) MPI_Type_free(&particle_type_);
 }
 
-PetscErrorCode Integrator::gather(const double *u)
-{
-  PetscFunctionBeginUser;
-  PetscCall(PetscLogEventBegin(gather_event_, 0, 0, 0, 0));
-  PetscCall(VecPlaceArray(work_, u));
-  PetscCall(VecScatterBegin(gather_, work_, all_, INSERT_VALUES, SCATTER_FORWARD));
-  PetscCall(VecScatterEnd(gather_, work_, all_, INSERT_VALUES, SCATTER_FORWARD));
-  PetscCall(VecResetArray(work_));
-  const double *a;
-  PetscCall(VecGetArrayRead(all_, &a));
-  full_u_.assign(a, a + full_u_.size());
-  PetscCall(VecRestoreArrayRead(all_, &a));
-  PetscCall(PetscLogEventEnd(gather_event_, 0, 0, 0, 0));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode Integrator::gather_state(Vec U, const double **full)
+PetscErrorCode Integrator::totals(Vec U, Totals *out)
 {
   PetscFunctionBeginUser;
   const double *u;
   PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(gather(u));
+  PetscCall(dist_.totals(u, out));
   PetscCall(VecRestoreArrayRead(U, &u));
-  *full = full_u_.data();
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode Integrator::collect_rates(double *f)
-{
-  PetscFunctionBeginUser;
-  // Leaves: the particles this rank computed, in full_f_; roots: this
-  // rank's slice. Every particle is computed by exactly one rank.
-  PetscCall(PetscLogEventBegin(rates_event_, 0, 0, 0, 0));
-  const std::vector<int> &mine = model_.computed();
-  int changed = !rates_sf_ || mine != rates_sf_particles_;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_LOR, comm_)); // the SF is built collectively
-  if (changed) {
-    PetscCall(PetscLogEventBegin(graph_event_, 0, 0, 0, 0));
-    if (rates_sf_) PetscCall(PetscSFDestroy(&rates_sf_));
-    rates_sf_particles_ = mine;
-    std::vector<PetscInt> leaves(mine.begin(), mine.end());
-    std::vector<PetscSFNode> roots(mine.size());
-    for (std::size_t k = 0; k < mine.size(); ++k) {
-      const int owner = part_.owner(mine[k]);
-      roots[k].rank = owner;
-      roots[k].index = mine[k] - part_.begin[owner];
-    }
-    PetscCall(PetscSFCreate(comm_, &rates_sf_));
-    PetscCall(PetscSFSetGraph(rates_sf_, (PetscInt)part_.count, (PetscInt)leaves.size(), leaves.data(),
-                              PETSC_COPY_VALUES, roots.data(), PETSC_COPY_VALUES));
-    PetscCall(PetscSFSetUp(rates_sf_));
-    PetscCall(PetscLogEventEnd(graph_event_, 0, 0, 0, 0));
-  }
-  PetscCall(PetscSFReduceBegin(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
-  PetscCall(PetscSFReduceEnd(rates_sf_, particle_type_, full_f_.data(), f, MPI_REPLACE));
-  PetscCall(PetscLogEventEnd(rates_event_, 0, 0, 0, 0));
-  PetscFunctionReturn(0);
-}
-
-// The ranks' shares of the next sweep from the measured times of this one:
-// a rank that took longer than the mean gets less (f_q *= sqrt(mean / t_q),
-// damped against the noise of a shared machine, kept within [1/2, 2] of an
-// equal share). Every rank computes the same fractions from the same
-// gathered times. The shares never change the answer, only who computes it.
-PetscErrorCode Integrator::rebalance()
-{
-  PetscFunctionBeginUser;
-  PetscMPIInt size;
-  PetscCallMPI(MPI_Comm_size(comm_, &size));
-  if (size == 1) PetscFunctionReturn(0);
-  std::vector<double> seconds(size);
-  const double mine = model_.sweep_seconds();
-  PetscCallMPI(MPI_Allgather(&mine, 1, MPI_DOUBLE, seconds.data(), 1, MPI_DOUBLE, comm_));
-  double mean = 0.0;
-  for (double t : seconds) mean += t / size;
-  if (!(mean > 0)) PetscFunctionReturn(0);
-  std::vector<double> f = model_.share_fractions();
-  double sum = 0.0;
-  for (int q = 0; q < size; ++q) {
-    f[q] *= std::sqrt(mean / std::max(seconds[q], 1e-3 * mean));
-    f[q] = std::min(2.0 / size, std::max(0.5 / size, f[q]));
-    sum += f[q];
-  }
-  for (double &x : f) x /= sum;
-  model_.set_share_fractions(f);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode Integrator::evaluate(const double *u, double *f)
 {
   PetscFunctionBeginUser;
-  PetscCall(gather(u));
-  // Every rank holds the same whole state: the same decision everywhere.
-  if (cache_valid_ && std::memcmp(full_u_.data(), cache_u_.data(), full_u_.size() * sizeof(double)) == 0) {
+  int same = cache_valid_ && std::memcmp(u, cache_u_.data(), nlocal_ * sizeof(double)) == 0;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_LAND, comm_)); // the same decision everywhere
+  if (same) {
     std::memcpy(f, cache_f_.data(), nlocal_ * sizeof(double));
     PetscFunctionReturn(0);
   }
   PetscCall(PetscLogEventBegin(rhs_event_, 0, 0, 0, 0));
-  model_.rhs(full_u_.data(), full_f_.data());
-  PetscCall(collect_rates(f));
-  // The step limits over all ranks: the smallest, at the lowest state index
-  // among equals (as on one rank).
-  const StepLimits &L = model_.step_limits();
-  struct {
-    double value;
-    int index;
-  } lim[3] = {{L.courant, L.courant_particle}, {L.force, L.force_particle}, {L.axis, L.axis_particle}};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, lim, 3, MPI_DOUBLE_INT, MPI_MINLOC, comm_));
-  PetscCall(rebalance());
+  PetscCall(dist_.evaluate(u, f));
   PetscCall(PetscLogEventEnd(rhs_event_, 0, 0, 0, 0));
   ++rhs_evaluations_;
-  cache_u_ = full_u_;
+  cache_u_.assign(u, u + nlocal_);
   cache_f_.assign(f, f + nlocal_);
-  cache_limits_ = {lim[0].value, lim[1].value, lim[2].value, lim[0].index, lim[1].index, lim[2].index};
+  cache_limits_[0] = dist_.courant();
+  cache_limits_[1] = dist_.force();
+  cache_limits_[2] = dist_.axis();
   cache_valid_ = true;
   PetscFunctionReturn(0);
 }
@@ -262,12 +172,13 @@ PetscErrorCode Integrator::stop(const std::string &why, PetscInt step, double t)
   (void)t;
   stop_reason_ = why;
   if (!good_u_.empty()) {
-    PetscCall(gather(good_u_.data()));
+    scratch_f_.resize(nlocal_);
     try {
-      model_.rhs(full_u_.data(), full_f_.data()); // the derived fields of the good state
+      cache_valid_ = false;
+      PetscCall(dist_.evaluate(good_u_.data(), scratch_f_.data())); // the derived fields of the good state
     } catch (const std::exception &) {
     }
-    PetscCall(write_snapshot(full_u_.data(), good_step_, good_t_, "last good state; run stopped: " + why));
+    PetscCall(write_snapshot(good_u_.data(), good_step_, good_t_, "last good state; run stopped: " + why));
   }
   SETERRQ(comm_, PETSC_ERR_USER, "%s", why.c_str());
 }
@@ -308,36 +219,30 @@ PetscErrorCode Integrator::pre_step(TS ts)
 
   const StepControl &sc = I->cfg_.step;
   if (sc.courant > 0) {
-    const StepLimits &L = I->cache_limits_;
+    const RankedMin *L = I->cache_limits_;
     // The relative density change of a step, rho / |drho/dt| (continuity
     // density): keeps a particle that flies off its neighbours from
     // overshooting to rho <= 0 within one explicit step.
-    struct {
-      double value;
-      int index;
-    } density = {std::numeric_limits<double>::infinity(), -1};
+    RankedMin density = {std::numeric_limits<double>::infinity(), -1, -1};
     const StateLayout &SL = I->model_.layout();
     if (SL.rho >= 0) {
-      for (int i = 0; i < I->part_.count; ++i) { // this rank's slice
+      const int n = I->dist_.owned();
+      std::vector<double> &ratio = I->ratio_;
+      ratio.assign(n, std::numeric_limits<double>::infinity());
+      for (int i = 0; i < n; ++i) { // this rank's particles
         const double rho = I->good_u_[std::size_t(SL.nfields) * i + SL.rho];
         const double rate = std::abs(I->cache_f_[std::size_t(SL.nfields) * i + SL.rho]);
-        if (rate * density.value > rho) {
-          density.value = rho / rate;
-          density.index = I->part_.first + i;
-        }
+        if (rate * ratio[i] > rho) ratio[i] = rho / rate;
       }
     }
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &density, 1, MPI_DOUBLE_INT, MPI_MINLOC, I->comm_));
-    const double density_limit = density.value;
-    const int density_particle = density.index;
-    const double limits[4] = {sc.courant * L.courant, sc.courant_force * L.force, sc.courant_axis * L.axis,
-                              sc.courant_density * density_limit};
+    PetscCall(I->dist_.min_over_owned(I->ratio_, &density)); // collective: every rank calls it
+    const double limits[4] = {sc.courant * L[0].value, sc.courant_force * L[1].value, sc.courant_axis * L[2].value,
+                              sc.courant_density * density.value};
     const int which = int(std::min_element(limits, limits + 4) - limits);
     const double stable = limits[which]; // the same on every rank
-    const int particle[4] = {L.courant_particle, L.force_particle, L.axis_particle, density_particle};
+    const RankedMin *bound[4] = {&L[0], &L[1], &L[2], &density};
     static const char *names[4] = {"courant", "force", "axis", "density"};
-    I->record_ = {step, t, stable, names[which],
-                  particle[which] >= 0 ? I->model_.constants().id[particle[which]] : -1};
+    I->record_ = {step, t, stable, names[which], bound[which]->id};
     double next = I->adaptive_ ? std::min<double>(dt, stable) : stable;
     next = std::min(next, sc.dt_max);
     // Land on the next output / final time without leaving a sliver of a step.
@@ -350,18 +255,23 @@ PetscErrorCode Integrator::pre_step(TS ts)
     }
     if (!(next >= sc.dt_min)) {
       std::ostringstream s;
-      const auto id_of = [&](int index) { return index >= 0 ? I->model_.constants().id[index] : -1; };
       if (which == 2) { // the axis limit: a ring is about to reach the axis
-        const int i = L.axis_particle;
-        const double *u = I->cache_u_.data() + std::size_t(I->model_.layout().nfields) * i; // the whole state
-        s << "particle id " << id_of(i) << " reaches the axis (r = " << u[I->model_.layout().pos]
-          << ", v_r = " << u[I->model_.layout().vel] << ") at t = " << t
+        double rv[2] = {0.0, 0.0}; // its r and v_r, from the rank that owns it
+        const std::vector<int> &own = I->dist_.owned_index();
+        const auto at = std::lower_bound(own.begin(), own.end(), L[2].index);
+        if (at != own.end() && *at == L[2].index) {
+          const double *u = I->good_u_.data() + std::size_t(SL.nfields) * (at - own.begin());
+          rv[0] = u[SL.pos];
+          rv[1] = u[SL.vel];
+        }
+        PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, rv, 2, MPI_DOUBLE, MPI_SUM, I->comm_));
+        s << "particle id " << L[2].id << " reaches the axis (r = " << rv[0] << ", v_r = " << rv[1] << ") at t = " << t
           << " with -csph_axis stop: dt = " << next << " < -csph_dt_min " << sc.dt_min;
       } else {
         s << "time step collapsed: dt = " << next << " < -csph_dt_min " << sc.dt_min << " at t = " << t << " (step " << step
-          << "; " << names[which] << " limit binding; courant limit " << L.courant << " at particle id "
-          << id_of(L.courant_particle) << ", force limit " << L.force << " at particle id " << id_of(L.force_particle)
-          << ", density limit " << density_limit << " at particle id " << id_of(density_particle) << ")";
+          << "; " << names[which] << " limit binding; courant limit " << L[0].value << " at particle id " << L[0].id
+          << ", force limit " << L[1].value << " at particle id " << L[1].id << ", density limit " << density.value
+          << " at particle id " << density.id << ")";
       }
       PetscCall(I->stop(s.str(), step, t));
     }
@@ -386,41 +296,51 @@ PetscErrorCode Integrator::post_step(TS ts)
     t = I->t_final_;
     PetscCall(TSSetTime(ts, t));
   }
-  // On the whole state, the same on every rank (the checks and the updates
-  // are per particle: each rank then keeps its slice).
+  // The checks and the updates are per particle, on each rank's own; the
+  // first bad particle and the counts are combined over the ranks.
   double *u;
   PetscCall(VecGetArray(U, &u));
-  PetscCall(I->gather(u));
-  double *full = I->full_u_.data();
-  const std::string bad = find_bad_state(I->model_.layout(), I->model_.constants(), full, I->model_.size(), t,
-                                         !I->model_.options().axis_reflect);
+  const Distribution &D = I->dist_;
+  std::string bad;
+  PetscCall(D.find_bad(u, t, !I->model_.options().axis_reflect, &bad));
   int returned = 0; // particles whose state the step's end changed
-  if (bad.empty()) returned = I->model_.fold_axis(full) + I->model_.return_to_yield(full);
-  if (returned)
-    std::copy(full + std::size_t(I->part_.first) * I->model_.layout().nfields,
-              full + std::size_t(I->part_.first + I->part_.count) * I->model_.layout().nfields, u);
+  if (bad.empty())
+    returned = I->model_.fold_axis(u, D.owned()) + I->model_.return_to_yield(u, D.owned(), D.owned_constants().material.data());
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &returned, 1, MPI_INT, MPI_SUM, I->comm_));
+  bool migrate = false;
+  if (bad.empty()) PetscCall(I->dist_.migration_due(u, &migrate));
   PetscCall(VecRestoreArray(U, &u));
   if (!bad.empty()) PetscCall(I->stop(bad, step, t));
   if (returned) PetscCall(TSRestartStep(ts)); // the state changed: no first-same-as-last reuse
+  TSConvergedReason reason;
+  PetscCall(TSGetConvergedReason(ts, &reason));
+  if (migrate && reason == TS_CONVERGED_ITERATING && t < I->t_final_) {
+    I->migrate_pending_ = true; // TSSolve returns after this step; run() migrates and resumes
+    PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
+  }
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Integrator::write_snapshot(const double *u_full, PetscInt step, double t, const std::string &note)
+PetscErrorCode Integrator::write_snapshot(const double *u, PetscInt step, double t, const std::string &note)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(output_event_, 0, 0, 0, 0));
-  PetscCall(writer_.write(model_, part_, u_full, step, t, note));
+  NaturalSlice slice;
+  PetscCall(dist_.to_natural(u, true, &slice));
+  PetscCall(writer_.write(model_, slice, step, t, note));
   PetscCall(PetscLogEventEnd(output_event_, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode Integrator::write_checkpoint_now(const double *u_full, PetscInt step, double t)
+PetscErrorCode Integrator::write_checkpoint_now(const double *u, PetscInt step, double t)
 {
   PetscFunctionBeginUser;
   PetscReal dt;
   PetscCall(TSGetTimeStep(ts_, &dt));
   PetscCall(PetscLogEventBegin(output_event_, 0, 0, 0, 0));
-  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, part_, cfg_.scene, u_full, t, step, dt));
+  NaturalSlice slice;
+  PetscCall(dist_.to_natural(u, false, &slice));
+  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, slice, cfg_.scene, t, step, dt));
   PetscCall(PetscLogEventEnd(output_event_, 0, 0, 0, 0));
   last_checkpoint_step_ = step;
   PetscFunctionReturn(0);
@@ -438,15 +358,16 @@ PetscErrorCode Integrator::output_monitor(TS ts, PetscInt step, PetscReal t, Vec
     const double *u;
     PetscCall(VecGetArrayRead(U, &u));
     I->scratch_f_.resize(I->nlocal_);
-    PetscCall(I->evaluate(u, I->scratch_f_.data())); // derived fields of this state; gathers it
-    PetscCall(I->write_snapshot(I->full_u_.data(), step, t));
+    PetscCall(I->evaluate(u, I->scratch_f_.data())); // the derived fields of this state
+    PetscCall(I->write_snapshot(u, step, t));
     PetscCall(VecRestoreArrayRead(U, &u));
     if (dt_snap > 0) I->next_snapshot_ = next_multiple(t, dt_snap);
   }
   if (ck_due) {
     const double *u;
-    PetscCall(I->gather_state(U, &u));
+    PetscCall(VecGetArrayRead(U, &u));
     PetscCall(I->write_checkpoint_now(u, step, t));
+    PetscCall(VecRestoreArrayRead(U, &u));
     I->next_checkpoint_ = next_multiple(t, dt_ck);
     // A restarted run starts this step afresh; so does the uninterrupted one.
     PetscCall(TSRestartStep(ts));
@@ -461,28 +382,37 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   {
     PetscClassId id;
     PetscCall(PetscClassIdRegister("csph", &id));
+    PetscLogEvent halo, graph, rates, migrate;
     PetscCall(PetscLogEventRegister("RHSEval", id, &rhs_event_));
     PetscCall(PetscLogEventRegister("Output", id, &output_event_));
-    PetscCall(PetscLogEventRegister("StateGather", id, &gather_event_));
-    PetscCall(PetscLogEventRegister("RatesExchange", id, &rates_event_));
-    PetscCall(PetscLogEventRegister("RatesGraph", id, &graph_event_));
+    PetscCall(PetscLogEventRegister("HaloExchange", id, &halo));
+    PetscCall(PetscLogEventRegister("HaloGraph", id, &graph));
+    PetscCall(PetscLogEventRegister("RatesExchange", id, &rates));
+    PetscCall(PetscLogEventRegister("Migration", id, &migrate));
+    dist_.set_events(halo, graph, rates, migrate);
   }
   model_.set_profiler(&profiler_);
+  // Every rank has the whole initial state; it keeps its share.
+  const ParticleConstants all = model_.constants();
+  PetscCall(dist_.setup(comm, model_, state, all));
+  PetscCall(create_ts(dist_.owned_state(), t0, step0, dt0 > 0 ? dt0 : 1e-3));
+  if (dt0 > 0) PetscCall(TSSetTimeStep(ts_, dt0)); // TSSetFromOptions may have set -ts_dt
+  PetscReal tmax;
+  PetscCall(TSGetMaxTime(ts_, &tmax));
+  t_final_ = tmax;
+  next_snapshot_ = cfg_.out.snapshot_dt > 0 ? next_multiple(t0, cfg_.out.snapshot_dt) : tmax;
+  next_checkpoint_ = cfg_.out.checkpoint_dt > 0 ? next_multiple(t0, cfg_.out.checkpoint_dt) : tmax;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Integrator::create_ts(const std::vector<double> &owned_state, double t, PetscInt step, double dt)
+{
+  PetscFunctionBeginUser;
+  if (ts_) PetscCall(TSDestroy(&ts_));
+  if (U_) PetscCall(VecDestroy(&U_));
   const int nf = model_.layout().nfields;
-  // Every rank has the whole initial state; it keeps its slice in the Vec.
-  PetscCall(Partition::make(comm, model_.size(), &part_));
-  {
-    PetscMPIInt rank, size;
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    PetscCallMPI(MPI_Comm_size(comm, &size));
-    model_.set_partition(rank, size);
-  }
-  nlocal_ = std::size_t(part_.count) * nf;
-  PetscCallMPI(MPI_Type_contiguous(nf, MPIU_SCALAR, &particle_type_));
-  PetscCallMPI(MPI_Type_commit(&particle_type_));
-  full_u_.resize(state.size());
-  full_f_.resize(state.size());
-  PetscCall(VecCreate(comm, &U_));
+  nlocal_ = owned_state.size();
+  PetscCall(VecCreate(comm_, &U_));
   PetscCall(VecSetSizes(U_, (PetscInt)nlocal_, PETSC_DETERMINE));
   PetscCall(VecSetBlockSize(U_, nf));
   PetscCall(VecSetFromOptions(U_));
@@ -490,21 +420,20 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   {
     double *u;
     PetscCall(VecGetArray(U_, &u));
-    std::copy(state.begin() + std::size_t(part_.first) * nf, state.begin() + std::size_t(part_.first) * nf + nlocal_, u);
+    std::copy(owned_state.begin(), owned_state.end(), u);
     PetscCall(VecRestoreArray(U_, &u));
   }
-  PetscCall(VecScatterCreateToAll(U_, &gather_, &all_));
-  PetscCall(VecCreateMPIWithArray(comm, nf, (PetscInt)nlocal_, PETSC_DETERMINE, NULL, &work_));
+  cache_valid_ = false;
 
-  PetscCall(TSCreate(comm, &ts_));
+  PetscCall(TSCreate(comm_, &ts_));
   PetscCall(TSSetApplicationContext(ts_, this));
   PetscCall(TSSetProblemType(ts_, TS_NONLINEAR));
   PetscCall(TSSetType(ts_, TSRK));
   PetscCall(TSRKSetType(ts_, TSRK2A));
   PetscCall(TSSetRHSFunction(ts_, NULL, rhs_function, this));
-  PetscCall(TSSetTime(ts_, t0));
-  PetscCall(TSSetStepNumber(ts_, step0));
-  PetscCall(TSSetTimeStep(ts_, dt0 > 0 ? dt0 : 1e-3));
+  PetscCall(TSSetTime(ts_, t));
+  PetscCall(TSSetStepNumber(ts_, step));
+  PetscCall(TSSetTimeStep(ts_, dt));
   PetscCall(TSSetMaxTime(ts_, 1.0));
   PetscCall(TSSetMaxSteps(ts_, PETSC_MAX_INT - 1));
   PetscCall(TSSetExactFinalTime(ts_, TS_EXACTFINALTIME_MATCHSTEP));
@@ -518,12 +447,7 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   PetscBool is_none;
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &is_none));
   adaptive_ = !is_none;
-  PetscReal tmax;
-  PetscCall(TSGetMaxTime(ts_, &tmax));
-  t_final_ = tmax;
-  next_snapshot_ = cfg_.out.snapshot_dt > 0 ? next_multiple(t0, cfg_.out.snapshot_dt) : tmax;
-  next_checkpoint_ = cfg_.out.checkpoint_dt > 0 ? next_multiple(t0, cfg_.out.checkpoint_dt) : tmax;
-  if (dt0 > 0) PetscCall(TSSetTimeStep(ts_, dt0)); // TSSetFromOptions may have set -ts_dt
+  PetscCall(TSSetSolution(ts_, U_));
 
   // Monitors: our own by option (listed in -help), snapshots always.
   PetscCall(TSMonitorSet(ts_, output_monitor, this, NULL));
@@ -537,10 +461,27 @@ PetscErrorCode Integrator::run()
 {
   PetscFunctionBeginUser;
   wall_seconds();
-  PetscErrorCode ierr = TSSolve(ts_, U_);
-  if (ierr) {
-    if (!stop_reason_.empty()) throw RunStopped(stop_reason_);
-    PetscCall(ierr);
+  for (;;) {
+    PetscErrorCode ierr = TSSolve(ts_, U_);
+    if (ierr) {
+      if (!stop_reason_.empty()) throw RunStopped(stop_reason_);
+      PetscCall(ierr);
+    }
+    if (!migrate_pending_) break;
+    // Between two steps: the particles move to the owners of their shares,
+    // and the integration resumes on the new Vec at the same t, step and dt.
+    migrate_pending_ = false;
+    PetscReal t, dt;
+    PetscInt step;
+    PetscCall(TSGetTime(ts_, &t));
+    PetscCall(TSGetTimeStep(ts_, &dt));
+    PetscCall(TSGetStepNumber(ts_, &step));
+    const double *u;
+    PetscCall(VecGetArrayRead(U_, &u));
+    PetscCall(dist_.migrate(u));
+    PetscCall(VecRestoreArrayRead(U_, &u));
+    PetscCall(create_ts(dist_.owned_state(), t, step, dt));
+    PetscCall(TSSetTimeStep(ts_, dt));
   }
   TSConvergedReason reason;
   PetscCall(TSGetConvergedReason(ts_, &reason));
@@ -554,14 +495,10 @@ PetscErrorCode Integrator::run()
     if (writer_.last_step() != step) { // the final state is always written
       scratch_f_.resize(nlocal_);
       PetscCall(evaluate(u, scratch_f_.data()));
-      PetscCall(write_snapshot(full_u_.data(), step, t));
+      PetscCall(write_snapshot(u, step, t));
     }
+    if (!cfg_.out.checkpoint.empty() && last_checkpoint_step_ != step) PetscCall(write_checkpoint_now(u, step, t));
     PetscCall(VecRestoreArrayRead(U_, &u));
-    if (!cfg_.out.checkpoint.empty() && last_checkpoint_step_ != step) {
-      const double *full;
-      PetscCall(gather_state(U_, &full));
-      PetscCall(write_checkpoint_now(full, step, t));
-    }
   }
   if (reason < 0) {
     std::ostringstream s;

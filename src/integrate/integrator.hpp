@@ -13,14 +13,16 @@
 // used but never above the CFL limit. PETSc's -ts_adapt_type cfl is broken
 // in PETSc 3.18 (see docs) and refused.
 //
-// On R MPI ranks (app/partition.hpp, README "Threads, MPI ranks,
-// clusters"): the Vec holds each rank's block of particles; before the
-// model is called the whole state is gathered on every rank, the model
-// computes the rates of its spatial share, and a PetscSF returns them to
-// the owning ranks. Everything the glue decides from the state (step
-// limits, detectors, the axis fold, radial return) is decided on the whole
-// state or combined exactly (MPI_MINLOC), so every rank decides the same
-// and the answer is bitwise the one-rank answer.
+// On R MPI ranks (integrate/distribution.hpp, README "Threads, MPI ranks,
+// clusters"): the Vec holds each rank's particles -- those of its spatial
+// share -- and the Distribution evaluates the right-hand side with halo
+// exchange and returns the rates to the owners. Everything the glue decides
+// from the state (step limits, detectors, the axis fold, radial return) is
+// decided per particle or combined exactly (MPI_MINLOC), so every rank
+// decides the same and the answer is bitwise the one-rank answer. When the
+// particles have drifted out of their shares (or the ranks' sweeps take
+// unequal times) TSSolve is left between two steps, the particles migrate,
+// and the Vec and the TS are made anew at the same time, step and dt.
 #pragma once
 #include <string>
 #include <vector>
@@ -29,6 +31,7 @@
 
 #include "app/config.hpp"
 #include "app/partition.hpp"
+#include "integrate/distribution.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/diagnostics.hpp"
 #include "physics/sph_model.hpp"
@@ -51,8 +54,10 @@ public:
   Integrator(const RunConfig &cfg, SphModel &model) : cfg_(cfg), model_(model) {}
   ~Integrator();
 
-  // Creates the Vec and the TS from the initial state (or a checkpoint's).
-  // dt0 > 0: the first step (a restart continues with the step it had).
+  // Creates the Vec and the TS from the initial state (or a checkpoint's):
+  // every rank passes the whole state and the model's constants are the
+  // whole state's; each rank keeps its share. dt0 > 0: the first step (a
+  // restart continues with the step it had).
   PetscErrorCode setup(MPI_Comm comm, const std::vector<double> &state, double t0, PetscInt step0, double dt0 = 0.0);
   // Runs to the final time. Throws RunStopped when a detector stopped the run
   // (after writing the last good state).
@@ -61,9 +66,10 @@ public:
   TS ts() const { return ts_; }
   Vec state() const { return U_; }
   SnapshotWriter &writer() { return writer_; }
-  const Partition &partition() const { return part_; }
-  // The whole state of Vec U (this rank's slice gathered from every rank).
-  PetscErrorCode gather_state(Vec U, const double **full);
+  const Distribution &distribution() const { return dist_; }
+  int total_particles() const { return dist_.total(); }
+  // The conserved totals of Vec U, summed in state order (collective).
+  PetscErrorCode totals(Vec U, Totals *out);
 
 private:
   static PetscErrorCode rhs_function(TS ts, PetscReal t, Vec U, Vec F, void *ctx);
@@ -71,19 +77,14 @@ private:
   static PetscErrorCode post_step(TS ts);
   // Snapshots every -csph_snapshot_dt, checkpoints every -csph_checkpoint_dt.
   static PetscErrorCode output_monitor(TS ts, PetscInt step, PetscReal t, Vec U, void *ctx);
-  PetscErrorCode write_checkpoint_now(const double *u_full, PetscInt step, double t);
-  // full_u_ = the whole state, from this rank's slice u.
-  PetscErrorCode gather(const double *u);
-  // f = rhs(u) on this rank's slices, reusing the last evaluation when the
-  // whole state is bitwise the same; afterwards full_u_ is the whole state.
+  // The Vec of the owned particles' state and the TS over it.
+  PetscErrorCode create_ts(const std::vector<double> &owned_state, double t, PetscInt step, double dt);
+  PetscErrorCode write_checkpoint_now(const double *u, PetscInt step, double t);
+  // f = rhs(u) on this rank's particles, reusing the last evaluation when the
+  // state is bitwise the same on every rank.
   PetscErrorCode evaluate(const double *u, double *f);
-  // This rank's slice f of the rates in full_f_, each written by the rank
-  // that computed it (PetscSF, MPI_REPLACE).
-  PetscErrorCode collect_rates(double *f);
-  // Shifts work between the ranks' shares towards equal sweep times.
-  PetscErrorCode rebalance();
-  // u_full: the whole state (gathered); each rank writes its slice.
-  PetscErrorCode write_snapshot(const double *u_full, PetscInt step, double t, const std::string &note = "");
+  // u: this rank's particles, evaluated (derived fields current).
+  PetscErrorCode write_snapshot(const double *u, PetscInt step, double t, const std::string &note = "");
   PetscErrorCode stop(const std::string &why, PetscInt step, double t);
   double next_event_time(double t) const;
 
@@ -93,24 +94,21 @@ private:
   TS ts_ = nullptr;
   Vec U_ = nullptr;
   SnapshotWriter writer_;
+  Distribution dist_;
   std::size_t nlocal_ = 0; // doubles of this rank's slice of the state
-  // Replicated data: every rank gathers the whole state before evaluating.
-  Partition part_;
-  Vec work_ = nullptr, all_ = nullptr; // a slice to gather from; the whole state
-  VecScatter gather_ = nullptr;
-  std::vector<double> full_u_, full_f_;
-  // One cached evaluation: the whole state, this rank's rates and the
-  // step limits (over all ranks).
+  // One cached evaluation: the state, the rates and the step limits.
   std::vector<double> cache_u_, cache_f_, scratch_f_;
   bool cache_valid_ = false;
-  StepLimits cache_limits_;
+  RankedMin cache_limits_[3];
   // The state at the start of the current step: the last good state.
   std::vector<double> good_u_;
+  std::vector<double> ratio_; // scratch of the density limit
   double good_t_ = 0.0;
   PetscInt good_step_ = 0;
   double next_snapshot_ = 0.0, next_checkpoint_ = 0.0, t_final_ = 0.0;
   PetscInt last_checkpoint_step_ = -1;
   bool adaptive_ = false;
+  bool migrate_pending_ = false;
   std::string stop_reason_;
   long rhs_evaluations_ = 0;
 
@@ -126,16 +124,20 @@ public:
     int particle_id = -1;
   };
   const StepRecord &last_step_record() const { return record_; }
+  // A monitor called again for a step it has shown (TSSolve resumed after a
+  // migration) shows nothing: true the first time for (monitor, step).
+  bool first_call(int monitor, PetscInt step)
+  {
+    if (monitored_[monitor] == step) return false;
+    monitored_[monitor] = step;
+    return true;
+  }
 
 private:
   StepRecord record_;
+  PetscInt monitored_[3] = {-1, -1, -1};
   PetscEventProfiler profiler_;
-  PetscLogEvent rhs_event_ = 0, output_event_ = 0, gather_event_ = 0, rates_event_ = 0, graph_event_ = 0;
-  // The rates' exchange: rebuilt when the set of particles this rank
-  // computes changes (particles crossing a share boundary).
-  PetscSF rates_sf_ = nullptr;
-  std::vector<int> rates_sf_particles_;
-  MPI_Datatype particle_type_ = MPI_DATATYPE_NULL; // one particle's nfields doubles
+  PetscLogEvent rhs_event_ = 0, output_event_ = 0;
 
 public:
   long rhs_evaluations() const { return rhs_evaluations_; }

@@ -14,14 +14,19 @@
 
 namespace csph {
 
-std::string state_checksum(const double *u, std::size_t n)
+std::uint64_t state_hash(const double *u, std::size_t n, std::uint64_t hash)
 {
-  std::uint64_t hash = 1469598103934665603ULL;
   const unsigned char *bytes = reinterpret_cast<const unsigned char *>(u);
   for (std::size_t k = 0; k < n * sizeof(double); ++k) {
     hash ^= bytes[k];
     hash *= 1099511628211ULL;
   }
+  return hash;
+}
+
+std::string state_checksum(const double *u, std::size_t n)
+{
+  const std::uint64_t hash = state_hash(u, n);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)hash);
   return buf;
@@ -112,22 +117,36 @@ bool has_hdf5_signature(const std::string &path)
 
 } // namespace
 
-PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const Partition &part,
-                                const std::string &scene, const double *u_full, double t, PetscInt step, double dt)
+PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
+                                const std::string &scene, double t, PetscInt step, double dt)
 {
   PetscFunctionBeginUser;
   const StateLayout &L = model.layout();
-  const PetscInt n = part.count, first = part.first; // this rank's slice
+  const Partition &part = *slice.part;
+  const PetscInt n = part.count; // this rank's block
+  // The checksum of the whole state: the hash runs through the blocks in
+  // rank order (rank q continues rank q - 1's), ending on the last rank.
+  PetscMPIInt rank, size;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  unsigned long long hash = 1469598103934665603ULL;
+  if (rank > 0) PetscCallMPI(MPI_Recv(&hash, 1, MPI_UNSIGNED_LONG_LONG, rank - 1, 0, comm, MPI_STATUS_IGNORE));
+  hash = state_hash(slice.u, std::size_t(n) * L.nfields, hash);
+  if (rank + 1 < size) PetscCallMPI(MPI_Send(&hash, 1, MPI_UNSIGNED_LONG_LONG, rank + 1, 0, comm));
+  PetscCallMPI(MPI_Bcast(&hash, 1, MPI_UNSIGNED_LONG_LONG, size - 1, comm));
+  char sum[32];
+  std::snprintf(sum, sizeof sum, "%016llx", hash);
   const std::string tmp = path + ".tmp";
   PetscViewer viewer;
   PetscCall(PetscViewerHDF5Open(comm, tmp.c_str(), FILE_MODE_WRITE, &viewer));
   PetscCall(PetscViewerHDF5PushGroup(viewer, "/checkpoint"));
-  PetscCall(write_doubles(viewer, comm, "state", u_full + std::size_t(first) * L.nfields, n, L.nfields));
-  PetscCall(write_doubles(viewer, comm, "mass", model.constants().mass.data() + first, n, 1));
-  PetscCall(write_ints(viewer, comm, "material", model.constants().material.data() + first, n));
-  PetscCall(write_ints(viewer, comm, "id", model.constants().id.data() + first, n));
+  PetscCall(write_doubles(viewer, comm, "state", slice.u, n, L.nfields));
+  PetscCall(write_doubles(viewer, comm, "mass", slice.mass, n, 1));
+  PetscCall(write_ints(viewer, comm, "material", slice.material, n));
+  PetscCall(write_ints(viewer, comm, "id", slice.id, n));
   const std::string layout = L.signature();
-  const std::string sum = state_checksum(u_full, std::size_t(part.total) * L.nfields); // of the whole state
+  std::string axes;
+  for (int d = 0; d < L.dim; ++d) axes += (d ? "," : "") + std::to_string(model.cell_axes()[d]);
   PetscInt ntotal = part.total;
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "layout", PETSC_STRING, layout.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "scene", PETSC_STRING, scene.c_str()));
@@ -135,11 +154,10 @@ PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const Sp
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "dt", PETSC_REAL, &dt));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "step", PETSC_INT, &step));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "n_particles", PETSC_INT, &ntotal));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "checksum", PETSC_STRING, sum.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "checksum", PETSC_STRING, sum));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "cell_axes", PETSC_STRING, axes.c_str()));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerDestroy(&viewer)); // closes (and flushes) the file
-  PetscMPIInt rank;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
     SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot rename checkpoint %s to %s", tmp.c_str(), path.c_str());
   PetscCallMPI(MPI_Barrier(comm));
@@ -177,6 +195,15 @@ PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path, const std
     ck->time = t;
     ck->dt = dt;
     ck->step = step;
+    PetscBool has_axes = PETSC_FALSE;
+    PetscCall(PetscViewerHDF5HasAttribute(viewer, "/checkpoint", "cell_axes", &has_axes));
+    if (has_axes) {
+      const std::string axes = read_string_attribute(viewer, "cell_axes", &err);
+      int a[3] = {-1, -1, -1};
+      if (err || std::sscanf(axes.c_str(), "%d,%d,%d", &a[0], &a[1], &a[2]) < 1)
+        throw UserError(what + ": unreadable cell_axes attribute (corrupt checkpoint)");
+      std::copy(a, a + 3, ck->cell_axes);
+    }
     PetscCall(PetscViewerHDF5PushGroup(viewer, "/checkpoint"));
     err = read_doubles(viewer, comm, "state", &ck->state);
     if (!err) err = read_doubles(viewer, comm, "mass", &ck->constants.mass);

@@ -10,6 +10,7 @@
 // only after the HDF5 signature, the layout, the scene and the checksum
 // match; otherwise refused with a one-line UserError.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,14 +27,17 @@ struct Checkpoint {
   PetscInt step = 0;
   ParticleConstants constants;
   std::vector<double> state;
+  int cell_axes[3] = {-1, -1, -1}; // -1: not recorded (the model chooses)
 };
 
-// Writes the whole state u_full (each rank its slice of `part`, collectively)
+// Writes the state (each rank its block of the natural order, collectively)
 // to path.tmp, then renames it to path: the previous checkpoint stays whole
-// until the new one is. The checksum is of the whole state, so a checkpoint
-// is the same file whatever the number of ranks that wrote it.
-PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const Partition &part,
-                                const std::string &scene, const double *u_full, double t, PetscInt step, double dt);
+// until the new one is. The checksum is of the whole state in state order
+// (chained from rank to rank), so a checkpoint is the same file whatever the
+// number of ranks that wrote it. cell_axes: the model's (the order of the
+// sums; a restart keeps it).
+PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
+                                const std::string &scene, double t, PetscInt step, double dt);
 
 // Reads and verifies a checkpoint; throws UserError naming -csph_restart on
 // anything wrong (missing, not HDF5, truncated, wrong layout or scene, bad checksum).
@@ -42,7 +46,9 @@ PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const Sp
 PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path, const std::string &expected_layout,
                                const std::string &expected_scene, Checkpoint *ck);
 
-// FNV-1a over the bytes of the state (what the checksum attribute holds, in hex).
+// FNV-1a over the bytes of the state (what the checksum attribute holds, in
+// hex); state_hash continues a hash over more bytes (chaining ranks' blocks).
 std::string state_checksum(const double *u, std::size_t n);
+std::uint64_t state_hash(const double *u, std::size_t n, std::uint64_t hash = 1469598103934665603ULL);
 
 } // namespace csph

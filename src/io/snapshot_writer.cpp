@@ -146,13 +146,14 @@ PetscErrorCode SnapshotWriter::reopen(MPI_Comm comm, const std::string &path, co
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SnapshotWriter::write(const SphModel &model, const Partition &part, const double *u_full, PetscInt step,
-                                     double t, const std::string &note)
+PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &slice, PetscInt step, double t,
+                                     const std::string &note)
 {
   PetscFunctionBeginUser;
   const StateLayout &L = model.layout();
-  const int n = part.count, nf = L.nfields, first = part.first; // this rank's slice
-  const double *u = u_full + std::size_t(first) * nf;
+  const Partition &part = *slice.part;
+  const int n = part.count, nf = L.nfields; // this rank's block
+  const double *u = slice.u;
   PetscViewer viewer;
   PetscCall(PetscViewerHDF5Open(comm_, path_.c_str(), FILE_MODE_APPEND, &viewer));
   const std::string group = group_name(step);
@@ -175,11 +176,11 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const Partition &par
     PetscCall(write_field(viewer, work, name.c_str(), state_field(L.vel + d)));
     fields_.push_back(name);
   }
-  PetscCall(write_field(viewer, work, "rho", model.density().data() + first));
+  PetscCall(write_field(viewer, work, "rho", slice.rho));
   PetscCall(write_field(viewer, work, "e", state_field(L.e)));
-  PetscCall(write_field(viewer, work, "p", model.pressure().data() + first));
-  PetscCall(write_field(viewer, work, "c", model.sound_speed().data() + first));
-  PetscCall(write_field(viewer, work, "mass", model.constants().mass.data() + first));
+  PetscCall(write_field(viewer, work, "p", slice.p));
+  PetscCall(write_field(viewer, work, "c", slice.c));
+  PetscCall(write_field(viewer, work, "mass", slice.mass));
   for (const char *f : {"rho", "e", "p", "c", "mass"}) fields_.push_back(f);
   if (L.strength) {
     PetscCall(write_field(viewer, work, "s_rr", state_field(L.s_rr)));
@@ -191,8 +192,8 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const Partition &par
     for (const char *f : {"s_rr", "s_zz", "s_rz", "s_tt", "eps_p"}) fields_.push_back(f);
   }
   PetscCall(VecDestroy(&work));
-  PetscCall(write_ints(viewer, comm_, "material", model.constants().material.data() + first, n));
-  PetscCall(write_ints(viewer, comm_, "id", model.constants().id.data() + first, n));
+  PetscCall(write_ints(viewer, comm_, "material", slice.material, n));
+  PetscCall(write_ints(viewer, comm_, "id", slice.id, n));
   const PetscReal time = t;
   const PetscInt stepno = step;
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &time));

@@ -29,11 +29,11 @@ public:
   // creates the file if there is none.
   PetscErrorCode reopen(MPI_Comm comm, const std::string &path, const SphModel &model, const OutputAttributes &attrs,
                         PetscInt step);
-  // One snapshot of the whole state u_full, each rank writing its slice of
-  // `part` (collectively); the model's derived fields (rho, p, c) must be
-  // those of u_full (call model.rhs(u_full, ...) first). An optional note is
-  // written as the group attribute "note" (e.g. why the run stopped).
-  PetscErrorCode write(const SphModel &model, const Partition &part, const double *u_full, PetscInt step, double t,
+  // One snapshot: each rank writes its block of the natural order
+  // (collectively), state, derived fields and constants from `slice`. An
+  // optional note is written as the group attribute "note" (e.g. why the
+  // run stopped).
+  PetscErrorCode write(const SphModel &model, const NaturalSlice &slice, PetscInt step, double t,
                        const std::string &note = "");
   PetscInt last_step() const { return last_step_; }
   const std::string &path() const { return path_; }

@@ -18,7 +18,30 @@ constexpr std::int64_t kDenseCellsPerPoint = 2;
 constexpr std::int64_t kDenseCellsConstant = 4096;
 } // namespace
 
-void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int sub, const int *axes)
+int CellGrid::cells_per_cutoff(int dim, const double *lo, const double *hi, double cutoff, int sub)
+{
+  // A box too wide for the keys of cutoff / sub cells (over 1e6 cutoffs)
+  // takes cells of a whole cutoff (up to 2e6 cutoffs).
+  for (int d = 0; d < dim; ++d)
+    if ((hi[d] - lo[d]) / cutoff * sub >= double(kMaxCells - 1 - 2 * sub)) sub = 1;
+  return sub;
+}
+
+CellGrid::Rows CellGrid::rows(int dim, double cutoff, const int *axes, const Frame &frame, int sub)
+{
+  double lo[3], hi[3];
+  for (int d = 0; d < dim; ++d) {
+    lo[d] = frame.lo[axes ? axes[d] : d];
+    hi[d] = frame.hi[axes ? axes[d] : d];
+  }
+  Rows r;
+  r.sub = cells_per_cutoff(dim, lo, hi, cutoff, sub);
+  r.lo = lo[dim - 1];
+  r.inv = 1.0 / cell_side(cutoff, r.sub);
+  return r;
+}
+
+void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int sub, const int *axes, const Frame *frame)
 {
   if (dim < 1 || dim > 3) throw std::invalid_argument("CellGrid: dim must be 1, 2 or 3");
   if (sub < 1 || sub > kMaxSub) throw std::invalid_argument("CellGrid: sub must be 1 or 2");
@@ -34,7 +57,11 @@ void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int 
   }
 
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (int d = 0; d < dim; ++d) {
+  for (int d = 0; d < dim && frame; ++d) {
+    lo[d] = frame->lo[axes ? axes[d] : d];
+    hi[d] = frame->hi[axes ? axes[d] : d];
+  }
+  for (int d = 0; d < dim && !frame; ++d) {
     double l = n ? x[d][0] : 0.0, h = l;
     const double *xd = x[d];
 #pragma omp parallel for reduction(min : l) reduction(max : h) schedule(static) if (n > kParallelThresholdLinear)
@@ -45,48 +72,61 @@ void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int 
     lo[d] = l;
     hi[d] = h;
   }
-  // A box too wide for the keys of cutoff / sub cells (over 1e6 cutoffs)
-  // takes cells of a whole cutoff (up to 2e6 cutoffs).
-  for (int d = 0; d < dim; ++d)
-    if ((hi[d] - lo[d]) / cutoff * sub >= double(kMaxCells - 1 - 2 * sub)) sub = 1;
+  sub = cells_per_cutoff(dim, lo, hi, cutoff, sub);
   sub_ = sub;
   const int m = sub;
   nrows_ = dim == 1 ? 0 : (dim == 2 ? m : 2 * m * (m + 1));
   stride_ = 1 + 2 * nrows_;
-  // Cells a hair larger than cutoff / m: two points closer than the cutoff
-  // are never m + 1 cells apart through the rounding of (x - lo) / side.
-  const double side = cutoff / m * (1.0 + 1e-9);
-  const double inv = 1.0 / side;
-  std::int64_t nc[3] = {1, 1, 1};
-  double total_d = 1.0;
+  const double inv = 1.0 / cell_side(cutoff, m);
+  std::int64_t nc[3] = {1, 1, 1}, first[3] = {0, 0, 0};
   for (int d = 0; d < dim; ++d) {
     // (min/max skip NaNs: the coordinates themselves are checked below.)
     if (!std::isfinite(lo[d]) || !std::isfinite(hi[d]) || !((hi[d] - lo[d]) * inv < double(kMaxCells - 1 - 2 * m)))
       throw std::runtime_error("neighbour search: particle positions are not finite or span more than 2e6 kernel cutoffs");
     nc[d] = static_cast<std::int64_t>((hi[d] - lo[d]) * inv) + 1 + 2 * m; // cells m .. nc-1-m used, m of padding each side
-    total_d *= double(nc[d]);
   }
-  dense_ = total_d <= double(kDenseCellsPerPoint) * n + double(kDenseCellsConstant);
-  const std::int64_t str[3] = {1, nc[0], nc[0] * nc[1]};
-
-  key_.resize(n);
+  // Cell coordinates of the frame; the grid spans the occupied ones.
+  std::vector<std::int64_t> &cell = cell_xyz_;
+  cell.resize(std::size_t(dim) * n);
   bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n > kParallelThresholdLinear)
   for (int i = 0; i < n; ++i) {
-    std::int64_t key = 0;
     for (int d = 0; d < dim; ++d) {
       const double s = (x[d][i] - lo[d]) * inv;
       if (!(s >= 0.0 && s < double(nc[d] - 2 * m))) { // NaN fails
         finite = false;
         continue;
       }
-      const std::int64_t c = m + static_cast<std::int64_t>(s);
+      cell[std::size_t(dim) * i + d] = static_cast<std::int64_t>(s);
+    }
+  }
+  if (!finite)
+    throw std::runtime_error("neighbour search: particle positions are not finite or span more than 2e6 kernel cutoffs");
+  if (frame) { // a part of the frame's points: the cells they occupy, plus padding
+    for (int d = 0; d < dim; ++d) {
+      std::int64_t cmin = n ? cell[d] : 0, cmax = cmin;
+      for (int i = 1; i < n; ++i) {
+        cmin = std::min(cmin, cell[std::size_t(dim) * i + d]);
+        cmax = std::max(cmax, cell[std::size_t(dim) * i + d]);
+      }
+      first[d] = cmin;
+      nc[d] = cmax - cmin + 1 + 2 * m;
+    }
+  }
+  double total_d = 1.0;
+  for (int d = 0; d < dim; ++d) total_d *= double(nc[d]);
+  dense_ = total_d <= double(kDenseCellsPerPoint) * n + double(kDenseCellsConstant);
+  const std::int64_t str[3] = {1, nc[0], nc[0] * nc[1]};
+  key_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThresholdLinear)
+  for (int i = 0; i < n; ++i) {
+    std::int64_t key = 0;
+    for (int d = 0; d < dim; ++d) {
+      const std::int64_t c = m + cell[std::size_t(dim) * i + d] - first[d];
       key += dense_ ? c * str[d] : (c << (kBitsPerDim * d));
     }
     key_[i] = key;
   }
-  if (!finite)
-    throw std::runtime_error("neighbour search: particle positions are not finite or span more than 2e6 kernel cutoffs");
 
   // Sort by key, ties by input index.
   order_.resize(n);
@@ -164,7 +204,7 @@ std::size_t CellGrid::memory_bytes() const
 {
   return sizeof(int) * (order_.capacity() + cell_of_.capacity() + fwd_.capacity() + bwd_.capacity() +
                         cell_start_.capacity() + occ_begin_.capacity()) +
-         sizeof(std::int64_t) * (key_.capacity() + occ_key_.capacity());
+         sizeof(std::int64_t) * (key_.capacity() + cell_xyz_.capacity() + occ_key_.capacity());
 }
 
 void NeighbourSearch::build(int dim, int n_owned, int n_total, const double *x, double cutoff, PairList &pairs)

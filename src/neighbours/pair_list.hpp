@@ -21,6 +21,7 @@
 // list in compressed-row form, pairs under their lower input index with the
 // partners in increasing order); the scene set-up uses it for its overlap check.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -47,7 +48,30 @@ public:
   // non-finite coordinates or a box wider than ~2e6 cutoffs.
   // axes (optional): the order of the axes in the cell order, fastest
   // first (default 0, 1, 2).
-  void bin(int dim, int n, const double *const *x, double cutoff, int sub = 2, const int *axes = nullptr);
+  // frame (optional): the box [lo, hi] (per coordinate axis) of a larger
+  // set of points of which these are a part -- a rank's particles and
+  // halo of the whole -- so that the cells, the cell size and hence the
+  // sorted order of these points are those they have when the whole set
+  // is binned (the grid itself spans only the cells these occupy).
+  struct Frame {
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  };
+  void bin(int dim, int n, const double *const *x, double cutoff, int sub = 2, const int *axes = nullptr,
+           const Frame *frame = nullptr);
+  // Cells a hair larger than cutoff / sub: two points closer than the
+  // cutoff are never sub + 1 cells apart through the rounding of (x - lo) / side.
+  static double cell_side(double cutoff, int sub) { return cutoff / sub * (1.0 + 1e-9); }
+  // sub, or 1 when the box [lo, hi] (cell axes) is too wide for sub cells per cutoff.
+  static int cells_per_cutoff(int dim, const double *lo, const double *hi, double cutoff, int sub);
+  // The rows of the slowest cell axis that bin() makes of a frame: the
+  // points of row(x) < row(y) come before those of row(y) in the sorted
+  // order, and points closer than the cutoff are at most `sub` rows apart.
+  struct Rows {
+    double lo = 0.0, inv = 1.0;
+    int sub = 2;
+    double operator()(double x) const { return std::floor((x - lo) * inv); } // -inf, +inf pass through
+  };
+  static Rows rows(int dim, double cutoff, const int *axes, const Frame &frame, int sub = 2);
 
   int size() const { return n_; }
   int dim() const { return dim_; }
@@ -97,7 +121,8 @@ private:
   std::vector<int> fwd_;     // per occupied cell: own-row end, then [b, e) per row
   std::vector<int> bwd_;     // per occupied cell: own-row begin, then [b, e) per row
   // Scratch.
-  std::vector<std::int64_t> key_;   // per input point: dense cell index, or packed cell coordinates
+  std::vector<std::int64_t> cell_xyz_; // per input point: its cell coordinates in the frame
+  std::vector<std::int64_t> key_;      // per input point: dense cell index, or packed cell coordinates
   std::vector<int> cell_start_;     // dense: first sorted index of every grid cell (ncells + 1)
   std::vector<std::int64_t> occ_key_; // key of every occupied cell
   std::vector<int> occ_begin_;      // first sorted index of every occupied cell (+ end)

@@ -23,7 +23,11 @@ Totals conserved_totals(const StateLayout &layout, const ParticleConstants &c, c
 // or (cylindrical geometries, when axis_crossing_is_bad) r < 0. Returns an empty string when the state
 // is good, else a message naming the detector, the particle (id and
 // position) and the time.
+// energy_scale >= 0: the largest e + v^2/2 of the whole state, when u is a
+// part of it (else of u); index (optional): the bad particle's, or -1.
 std::string find_bad_state(const StateLayout &layout, const ParticleConstants &c, const double *u, int n, double t,
-                           bool axis_crossing_is_bad);
+                           bool axis_crossing_is_bad, double energy_scale = -1.0, int *index = nullptr);
+// The largest finite |e| + v^2/2 of u (the scale of the energy detector).
+double energy_scale(const StateLayout &layout, const double *u, int n);
 
 } // namespace csph

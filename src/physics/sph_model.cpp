@@ -221,26 +221,53 @@ void SphModel::set_constants(ParticleConstants c)
 // Positions in input order; a ring at r < 0 (within a step, before the fold)
 // is the ring at |r| moving the other way: r, v_r and s_rz are odd under the
 // reflection (applied to v_r, s_rz when the fields are sorted).
+signed char SphModel::position_of(const double *ui, double *x) const
+{
+  const int dim = layout_.dim;
+  for (int d = 0; d < dim; ++d) x[d] = ui[layout_.pos + d];
+  if (opt_.periodic_z) { // wrap the axial coordinate into the period
+    const double L = opt_.periodic_zmax - opt_.periodic_zmin;
+    double &z = x[dim - 1];
+    z = opt_.periodic_zmin + (z - opt_.periodic_zmin) - L * std::floor((z - opt_.periodic_zmin) / L);
+  }
+  if (is_cylindrical(opt_.geometry) && x[0] < 0.0) {
+    x[0] = -x[0];
+    return -1;
+  }
+  return 1;
+}
+
 void SphModel::load_state(const double *u)
 {
   const int dim = layout_.dim, nf = layout_.nfields;
   for (int d = 0; d < dim; ++d) xin_[d].resize(n_);
   sign_in_.resize(n_);
-  const bool cyl = is_cylindrical(opt_.geometry);
 #pragma omp parallel for schedule(static) if (n_ > kParallelThresholdLinear)
   for (int i = 0; i < n_; ++i) {
-    const double *ui = u + std::size_t(nf) * i;
-    for (int d = 0; d < dim; ++d) xin_[d][i] = ui[layout_.pos + d];
-    if (opt_.periodic_z) { // wrap the axial coordinate into the period
-      const double L = opt_.periodic_zmax - opt_.periodic_zmin;
-      double &z = xin_[dim - 1][i];
-      z = opt_.periodic_zmin + (z - opt_.periodic_zmin) - L * std::floor((z - opt_.periodic_zmin) / L);
+    double x[3];
+    sign_in_[i] = position_of(u + std::size_t(nf) * i, x);
+    for (int d = 0; d < dim; ++d) xin_[d][i] = x[d];
+  }
+}
+
+void SphModel::point_bounds(const double *u, int n, double *lo, double *hi) const
+{
+  const int dim = layout_.dim, nf = layout_.nfields;
+  for (int d = 0; d < dim; ++d) {
+    lo[d] = std::numeric_limits<double>::infinity();
+    hi[d] = -std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < n; ++i) {
+    double x[3];
+    position_of(u + std::size_t(nf) * i, x);
+    for (int d = 0; d < dim; ++d) {
+      lo[d] = std::min(lo[d], x[d]);
+      hi[d] = std::max(hi[d], x[d]);
     }
-    sign_in_[i] = 1;
-    if (cyl && xin_[0][i] < 0.0) {
-      sign_in_[i] = -1;
-      xin_[0][i] = -xin_[0][i];
-    }
+    for_each_image(x[dim - 1], [&](int, double, double z) {
+      lo[dim - 1] = std::min(lo[dim - 1], z);
+      hi[dim - 1] = std::max(hi[dim - 1], z);
+    });
   }
 }
 
@@ -250,32 +277,19 @@ void SphModel::make_ghosts()
 {
   const int dim = layout_.dim;
   const int ax = dim - 1;
-  const double rc = opt_.cutoff * opt_.h;
   ghost_source_.clear();
   ghost_mirror_.clear();
   ghost_shift_.clear();
+  std::vector<double> zg; // the ghosts' axial coordinates
   if (opt_.mirror_z || opt_.periodic_z) {
     const std::vector<double> &z = xin_[ax];
-    for (int i = 0; i < n_; ++i) {
-      if (opt_.mirror_z && std::abs(z[i] - opt_.mirror_z0) < rc) {
+    for (int i = 0; i < n_; ++i)
+      for_each_image(z[i], [&](int mirror, double shift, double zi) {
         ghost_source_.push_back(i);
-        ghost_mirror_.push_back(1);
-        ghost_shift_.push_back(0.0);
-      }
-      if (opt_.periodic_z) {
-        const double L = opt_.periodic_zmax - opt_.periodic_zmin;
-        if (z[i] - opt_.periodic_zmin < rc) {
-          ghost_source_.push_back(i);
-          ghost_mirror_.push_back(0);
-          ghost_shift_.push_back(L);
-        }
-        if (opt_.periodic_zmax - z[i] < rc) {
-          ghost_source_.push_back(i);
-          ghost_mirror_.push_back(0);
-          ghost_shift_.push_back(-L);
-        }
-      }
-    }
+        ghost_mirror_.push_back(static_cast<signed char>(mirror));
+        ghost_shift_.push_back(shift);
+        zg.push_back(zi);
+      });
   }
   const int ng = static_cast<int>(ghost_source_.size());
   ntot_ = n_ + ng;
@@ -283,8 +297,7 @@ void SphModel::make_ghosts()
   for (int g = 0; g < ng; ++g) {
     const int s = ghost_source_[g], t = n_ + g;
     for (int d = 0; d < dim; ++d) xin_[d][t] = xin_[d][s];
-    if (ghost_mirror_[g]) xin_[ax][t] = 2.0 * opt_.mirror_z0 - xin_[ax][s];
-    else xin_[ax][t] += ghost_shift_[g];
+    xin_[ax][t] = zg[g];
   }
 }
 
@@ -298,25 +311,126 @@ void SphModel::make_ghosts()
 // keep r (axis 0) fastest: their data stay in cache anyway, and blocks of
 // the cell order then cut the (r, z) half-plane across the shorter extent
 // of a body centred on the axis.
-void SphModel::cell_axes(int *axes) const
+void SphModel::choose_cell_axes(const double *u, int n)
+{
+  const int dim = layout_.dim, nf = layout_.nfields;
+  int axes[3] = {0, 1, 2};
+  const int m = std::min(n - 1, 4096);
+  if (n >= kStateOrderAxes && dim > 1 && m >= 16) {
+    double median[3] = {0, 0, 0}, mean[3] = {0, 0, 0};
+    std::vector<double> step(m);
+    for (int d = 0; d < dim; ++d) {
+      for (int i = 0; i < m; ++i) {
+        step[i] = std::abs(u[std::size_t(nf) * (i + 1) + layout_.pos + d] - u[std::size_t(nf) * i + layout_.pos + d]);
+        mean[d] += step[i];
+      }
+      std::nth_element(step.begin(), step.begin() + m / 2, step.end());
+      median[d] = step[m / 2];
+    }
+    std::stable_sort(axes, axes + dim, [&](int a, int b) {
+      return median[a] > median[b] || (median[a] == median[b] && mean[a] > mean[b]);
+    });
+  }
+  set_cell_axes(axes);
+}
+
+void SphModel::set_cell_axes(const int *axes)
 {
   const int dim = layout_.dim;
-  const int m = std::min(n_ - 1, 4096);
-  if (dim == 1 || m < 16) return;
-  double median[3] = {0, 0, 0}, mean[3] = {0, 0, 0};
-  std::vector<double> step(m);
+  bool seen[3] = {false, false, false};
   for (int d = 0; d < dim; ++d) {
-    const std::vector<double> &x = xin_[d];
-    for (int i = 0; i < m; ++i) {
-      step[i] = std::abs(x[i + 1] - x[i]);
-      mean[d] += step[i];
-    }
-    std::nth_element(step.begin(), step.begin() + m / 2, step.end());
-    median[d] = step[m / 2];
+    if (axes[d] < 0 || axes[d] >= dim || seen[axes[d]]) throw std::invalid_argument("SphModel::set_cell_axes: not a permutation of the axes");
+    seen[axes[d]] = true;
   }
-  std::stable_sort(axes, axes + dim, [&](int a, int b) {
-    return median[a] > median[b] || (median[a] == median[b] && mean[a] > mean[b]);
+  for (int d = 0; d < 3; ++d) axes_[d] = d < dim ? axes[d] : d;
+  axes_chosen_ = true;
+  if (has_domain_) set_domain(domain_); // the rows follow the axes
+}
+
+void SphModel::set_domain(const Domain &d)
+{
+  domain_ = d;
+  has_domain_ = true;
+  rows_ = CellGrid::rows(layout_.dim, opt_.cutoff * opt_.h, axes_, domain_.frame);
+}
+
+void SphModel::halo_parts(const double *u, int n, const std::vector<double> &bounds, int extra,
+                          std::vector<int> &offset, std::vector<int> &parts) const
+{
+  const int nparts = int(bounds.size()) - 1;
+  std::vector<double> row(bounds.size());
+  for (std::size_t q = 0; q < bounds.size(); ++q) row[q] = rows_(bounds[q]);
+  const double margin = rows_.sub + extra; // points closer than the cutoff are at most sub rows apart
+  offset.assign(n + 1, 0);
+  parts.clear();
+  int last_i = -1;
+  for_each_row(u, n, [&](int i, double r) {
+    if (i != last_i) {
+      for (int k = last_i + 1; k <= i; ++k) offset[k] = int(parts.size());
+      last_i = i;
+    }
+    // Parts q with row[q] - margin <= r < row[q + 1] + margin: a range.
+    int q = int(std::upper_bound(row.begin() + 1, row.end() - 1, r - margin) - row.begin()) - 1;
+    for (; q < nparts && row[q] - margin <= r; ++q) {
+      bool seen = false;
+      for (int t = offset[i]; t < int(parts.size()); ++t) seen |= parts[t] == q;
+      if (!seen) parts.push_back(q);
+    }
+    std::sort(parts.begin() + offset[i], parts.end());
   });
+  for (int k = last_i + 1; k <= n; ++k) offset[k] = int(parts.size());
+}
+
+void SphModel::share_parts(const double *u, int n, const std::vector<double> &bounds, std::vector<int> &part,
+                           std::vector<double> *own_row) const
+{
+  if (own_row) own_row->resize(n);
+  const int nf = layout_.nfields, slow = axes_[layout_.dim - 1];
+  std::vector<double> row(bounds.size());
+  for (std::size_t q = 0; q < bounds.size(); ++q) row[q] = rows_(bounds[q]);
+  part.resize(n);
+  for (int i = 0; i < n; ++i) {
+    double x[3];
+    position_of(u + std::size_t(nf) * i, x);
+    const double r = rows_(x[slow]);
+    part[i] = int(std::upper_bound(row.begin() + 1, row.end() - 1, r) - row.begin()) - 1;
+    if (own_row) (*own_row)[i] = r;
+  }
+}
+
+std::vector<double> slab_bounds(const CellGrid::Rows &rows, const std::vector<double> &weight, double per_bin,
+                                const std::vector<double> &fractions)
+{
+  const int parts = int(fractions.size());
+  std::vector<double> bounds(parts + 1, std::numeric_limits<double>::infinity());
+  bounds[0] = -bounds[0];
+  double total = 0.0;
+  for (double w : weight) total += w;
+  std::size_t b = 0;
+  double below = 0.0, target = 0.0; // the weight of the bins before b
+  for (int q = 1; q < parts; ++q) {
+    target += fractions[q - 1] * total;
+    while (b < weight.size() && below + weight[b] <= target) below += weight[b++];
+    // Bin b straddles the target: the boundary at its start or its end, whichever is nearer.
+    std::size_t at = b;
+    if (b < weight.size() && target - below > below + weight[b] - target) at = b + 1;
+    // The middle of the row: rows(bound) is that row whatever the rounding.
+    bounds[q] = std::max(bounds[q - 1], rows.lo + (double(at) * per_bin + 0.5) / rows.inv);
+  }
+  return bounds;
+}
+
+void SphModel::add_row_costs(double row0, double rows_per_bin, std::vector<double> &cost) const
+{
+  if (cost.empty()) return;
+  const int slow = axes_[layout_.dim - 1];
+  const int k0 = share_begin_.front(), k1 = share_begin_.back();
+  const double last = double(cost.size() - 1);
+  for (int k = k0; k < k1; ++k) {
+    if (ghost_[k]) continue;
+    const double r = std::min(last, std::max(0.0, std::floor((rows_(x_[slow][k]) - row0) / rows_per_bin)));
+    cost[std::size_t(r)] += double(block_cost_[k + 1] - block_cost_[k]);
+  }
 }
 
 // Bins owned particles and ghosts, and gathers every field into the
@@ -325,9 +439,7 @@ void SphModel::sort_particles(const double *u)
 {
   const int dim = layout_.dim, nf = layout_.nfields, ax = dim - 1;
   const double *xs[3] = {xin_[0].data(), dim > 1 ? xin_[1].data() : nullptr, dim > 2 ? xin_[2].data() : nullptr};
-  int axes[3] = {0, 1, 2};
-  if (ntot_ >= kStateOrderAxes) cell_axes(axes);
-  grid_.bin(dim, ntot_, xs, opt_.cutoff * opt_.h, 2, axes);
+  grid_.bin(dim, ntot_, xs, opt_.cutoff * opt_.h, 2, axes_, has_domain_ ? &domain_.frame : nullptr);
   const std::vector<int> &order = grid_.order();
   ext_.assign(order.begin(), order.end());
   sorted_.resize(ntot_);
@@ -399,10 +511,10 @@ long SphModel::straddle_cost(int s) const
 
 // Splits [k0, k1) into nb contiguous ranges of about equal work (block_cost_:
 // the forward candidates and per-particle work, plus each range's
-// straddle_cost at its start, re-estimated twice as the boundaries move),
-// or of the given fractions of it; appends the boundaries after k0 and k1
+// straddle_cost at its start, re-estimated twice as the boundaries move);
+// appends the boundaries after k0 and k1
 // to begin (which holds k0).
-void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin, const std::vector<double> *fractions) const
+void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const
 {
   const std::vector<long> &cost = block_cost_;
   std::vector<int> at(nb + 1, k0);
@@ -415,7 +527,7 @@ void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin, c
     double share = 0.0;  // the fraction of the work before q
     for (int q = 1; q < nb; ++q) {
       before += extra[q - 1];
-      share += fractions ? (*fractions)[q - 1] : 1.0 / nb;
+      share += 1.0 / nb;
       const long target = cost[k0] + static_cast<long>(double(total) * share) - before;
       const int b = static_cast<int>(std::lower_bound(cost.begin() + k0, cost.begin() + k1, target) - cost.begin());
       at[q] = std::min(k1, std::max(b, at[q - 1]));
@@ -427,26 +539,8 @@ void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin, c
 }
 
 // Blocks of the sweep: contiguous ranges of the internal order with about
-// the same number of candidate partners. Also the largest candidate count
-// (forward or backward), for the per-thread buffers.
-void SphModel::set_partition(int part, int parts)
-{
-  if (parts < 1 || part < 0 || part >= parts) throw std::invalid_argument("SphModel::set_partition: need 0 <= part < parts");
-  part_ = part;
-  parts_ = parts;
-  share_fractions_.assign(parts, 1.0 / parts);
-}
-
-void SphModel::set_share_fractions(const std::vector<double> &fractions)
-{
-  if (int(fractions.size()) != parts_) throw std::invalid_argument("SphModel::set_share_fractions: one per part");
-  share_fractions_ = fractions;
-}
-
-
-// Blocks of the sweep: contiguous ranges of the internal order with about
-// the same number of candidate partners, for the threads; the process's
-// share (set_partition) likewise. Also the largest candidate count (forward
+// the same number of candidate partners, for the threads, over all the
+// particles (the density sweep) and over the share (set_domain). Also the largest candidate count (forward
 // or backward), for the per-thread buffers, and the particles computed.
 void SphModel::setup_blocks()
 {
@@ -472,16 +566,25 @@ void SphModel::setup_blocks()
   max_candidates_ = most;
   block_begin_.assign(1, 0);
   split_balanced(0, ntot_, thread_blocks(ntot_), block_begin_);
-  if (parts_ == 1) {
+  if (!has_domain_) {
     share_begin_ = block_begin_;
-  } else {
-    std::vector<int> shares(1, 0);
-    split_balanced(0, ntot_, parts_, shares, &share_fractions_);
-    const int s0 = shares[part_], s1 = shares[part_ + 1];
+  } else { // the rows of the share: a contiguous range of the sorted order
+    const std::vector<double> &xs = x_[axes_[layout_.dim - 1]];
+    const double rb = rows_(domain_.share_begin), re = rows_(domain_.share_end);
+    auto first_row = [&](double row) {
+      int lo = 0, hi = ntot_;
+      while (lo < hi) {
+        const int mid = lo + (hi - lo) / 2;
+        if (rows_(xs[mid]) < row) lo = mid + 1;
+        else hi = mid;
+      }
+      return lo;
+    };
+    const int s0 = first_row(rb), s1 = std::max(s0, first_row(re));
     share_begin_.assign(1, s0);
     split_balanced(s0, s1, thread_blocks(s1 - s0), share_begin_);
   }
-  // The share's particles in state order (on one process: 0, 1, ..., n - 1).
+  // The share's particles in input order (the whole state: 0, 1, ..., n - 1).
   std::vector<char> &in_share = share_mark_;
   in_share.assign(n_, 0);
   for (int k = share_begin_.front(); k < share_begin_.back(); ++k)
@@ -1221,7 +1324,16 @@ template <Geometry G> void SphModel::density_sweep()
   const Kernel kern = make_kernel(opt_, norm_);
   fill_base(body, x_, v_, m_, kern);
   body.rho = rho_.data();
-  pair_count_ = sweep(body, block_begin_);
+  pair_count_ = sweep(body, share_begin_);
+  if (has_domain_) { // the others' densities from the parts that computed them
+    if (!completion_) throw std::logic_error("SphModel: summation density on a domain needs a DensityCompletion");
+    rho_given_.assign(n_, 0.0);
+    for (const int i : computed_) rho_given_[i] = rho_[sorted_[i]];
+    completion_->complete(rho_given_.data());
+    const int k0 = share_begin_.front(), k1 = share_begin_.back();
+    for (int k = 0; k < ntot_; ++k)
+      if (!ghost_[k] && (k < k0 || k >= k1)) rho_[k] = rho_given_[ext_[k]];
+  }
   for (int k = 0; k < ntot_; ++k)
     if (ghost_[k]) rho_[k] = rho_[sorted_[ghost_source_[ext_[k] - n_]]];
 }
@@ -1291,6 +1403,7 @@ template <Geometry G, bool Strength, bool Heat> void SphModel::forces(double *f)
 void SphModel::rhs(const double *u, double *f)
 {
   ntot_ = n_;
+  if (!axes_chosen_) choose_cell_axes(u, n_);
   {
     Timed timer(profiler_, Phase::neighbour_search);
     load_state(u);
@@ -1479,12 +1592,12 @@ std::size_t SphModel::memory_bytes() const
   return b;
 }
 
-int SphModel::fold_axis(double *u) const
+int SphModel::fold_axis(double *u, int n) const
 {
   if (!is_cylindrical(opt_.geometry) || !opt_.axis_reflect) return 0;
   const int nf = layout_.nfields;
   int folded = 0;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     double *ui = u + std::size_t(nf) * i;
     if (ui[layout_.pos] < 0.0) {
       ui[layout_.pos] = -ui[layout_.pos];
@@ -1496,14 +1609,14 @@ int SphModel::fold_axis(double *u) const
   return folded;
 }
 
-int SphModel::return_to_yield(double *u) const
+int SphModel::return_to_yield(double *u, int n, const int *material) const
 {
   if (!strength_) return 0;
   const int nf = layout_.nfields;
   int returned = 0;
-#pragma omp parallel for schedule(static) reduction(+ : returned) if (n_ > kParallelThresholdLinear)
-  for (int i = 0; i < n_; ++i) {
-    const Material &mat = materials_[constants_.material[i]];
+#pragma omp parallel for schedule(static) reduction(+ : returned) if (n > kParallelThresholdLinear)
+  for (int i = 0; i < n; ++i) {
+    const Material &mat = materials_[material[i]];
     if (!mat.has_strength()) continue;
     double *ui = u + std::size_t(nf) * i;
     physics::Deviator S{ui[layout_.s_rr], ui[layout_.s_zz], ui[layout_.s_rz]};

@@ -9,7 +9,11 @@
 // and, for comparison, the same physics with the Cartesian Gaussian in 2D and
 // 3D. This code knows nothing of PETSc: it maps one array to another.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <utility>
+#include <limits>
 #include <vector>
 
 #include "neighbours/pair_list.hpp"
@@ -96,24 +100,70 @@ public:
   // f = du/dt at state u; both are n * layout().nfields long.
   void rhs(const double *u, double *f);
 
-  // Division of the work over processes (MPI ranks; replicated data): every
-  // process holds the whole state and calls rhs() with it, and the pair
-  // sweep of process `part` of `parts` covers only its share -- one of
-  // `parts` contiguous ranges of the cell order with about the same number
-  // of candidate pairs, a spatial domain -- writing the rates (and taking
-  // the step limits) of the particles in it only. The rates of a particle
-  // are bitwise the same whichever process computes them. Default 0 of 1.
-  void set_partition(int part, int parts);
-  // The fraction of the estimated work each share gets (default equal; the
-  // TS glue corrects it from the measured sweep times, so that the ranks
-  // finish together). Any fractions give the same rates, bit for bit.
-  void set_share_fractions(const std::vector<double> &fractions);
-  const std::vector<double> &share_fractions() const { return share_fractions_; }
+  // A part of a distributed evaluation (MPI ranks; integrate/distribution.hpp).
+  // A rank calls rhs() with the particles of its share and their halo: rows
+  // of the whole state in increasing state index, with their constants
+  // (set_constants). The Domain places them in the whole: the frame is the
+  // box of every particle and image of the whole state (so that the cells
+  // and the sorted order are the whole's), and the share is the particles
+  // whose row along the slowest cell axis (CellGrid::Rows) lies in
+  // [row(share_begin), row(share_end)). rhs() then writes the rates of the
+  // share's particles only (computed()), bit for bit those the whole-state
+  // evaluation gives them -- provided every particle within a cutoff of
+  // the share, or with an image within a cutoff of it, is among those
+  // given (halo_parts() says which). Without a domain: the whole state.
+  struct Domain {
+    CellGrid::Frame frame;
+    double share_begin = -std::numeric_limits<double>::infinity();
+    double share_end = std::numeric_limits<double>::infinity();
+  };
+  void set_domain(const Domain &d);
+  void clear_domain() { has_domain_ = false; }
+  // With summation density a part computes the densities of its share;
+  // complete() must fill in those of the other particles given (in the
+  // order given), from the parts that computed them.
+  class DensityCompletion {
+  public:
+    virtual ~DensityCompletion() = default;
+    virtual void complete(double *rho) = 0;
+  };
+  void set_density_completion(DensityCompletion *c) { completion_ = c; }
+  // The axes of the cell order, fastest first (fixed for a run: the order
+  // of the sums depends on it). Unless set, the first rhs() chooses them
+  // from its state: the state's own lattice axes from 65,536 particles on.
+  void set_cell_axes(const int *axes);
+  void choose_cell_axes(const double *u, int n);
+  const int *cell_axes() const { return axes_; }
+  // The box (per coordinate axis) of the particles u[0..n) and their images.
+  void point_bounds(const double *u, int n, double *lo, double *hi) const;
+  // The rows (of the domain's frame) of particle i of u[0..n) and of its
+  // images: emit(i, row), a particle's rows in increasing order.
+  template <class F> void for_each_row(const double *u, int n, F emit) const;
+  CellGrid::Rows rows() const { return rows_; }
+  // For parts whose shares are [bounds[q], bounds[q + 1]) (q < parts,
+  // bounds increasing from -inf to +inf) in the current domain's frame: the
+  // parts that need particle i of u[0..n) -- its share's, and those within
+  // `extra` rows more than a cutoff of it or of one of its images -- as
+  // parts[offset[i] .. offset[i + 1]), increasing. extra >= 0 rows of skin
+  // keep the lists valid while the particles move less than that.
+  void halo_parts(const double *u, int n, const std::vector<double> &bounds, int extra, std::vector<int> &offset,
+                  std::vector<int> &parts) const;
+  // The part whose share holds particle i of u: part[i].
+  // row (optional): the particle's own row.
+  void share_parts(const double *u, int n, const std::vector<double> &bounds, std::vector<int> &part,
+                   std::vector<double> *row = nullptr) const;
   // Wall time of the last rhs()'s force sweep (this share).
   double sweep_seconds() const { return sweep_seconds_; }
-  // State indices of the particles whose rates the last rhs() wrote (its
-  // share; every particle when parts = 1), in increasing order.
+  // Input indices (the order given to rhs()) of the particles whose rates
+  // the last rhs() wrote, in increasing order: its share (without a domain:
+  // every particle).
   const std::vector<int> &computed() const { return computed_; }
+  // The estimated sweep work of the share's particles of the last rhs()
+  // added to cost[(row(x) - row0) / rows_per_bin] (rows outside [row0, row0 + cost.size())
+  // to the nearest end): for placing the shares' boundaries.
+  // Rows are taken rows_per_bin to an entry of cost.
+  void add_row_costs(double row0, double rows_per_bin, std::vector<double> &cost) const;
+  bool cell_axes_chosen() const { return axes_chosen_; }
 
   // Of the last rhs(): the limits on the time step over the particles it
   // computed, and the derived fields of every particle (state order).
@@ -124,11 +174,15 @@ public:
   long pair_count() const { return pair_count_; } // pairs closer than the cutoff (owned-owned and owned-ghost) of this share
 
   // Apply the yield condition to the state after a step (radial return);
-  // returns the number of particles returned to the yield surface.
-  int return_to_yield(double *u) const;
+  // returns the number of particles returned to the yield surface. The
+  // state u of n particles of materials material[0..n) (default: the
+  // model's own particles).
+  int return_to_yield(double *u, int n, const int *material) const;
+  int return_to_yield(double *u) const { return return_to_yield(u, n_, constants_.material.data()); }
   // Folds particles with r < 0 back to r > 0 (r, v_r, s_rz change sign);
   // returns how many were folded. Cylindrical geometries with axis_reflect.
-  int fold_axis(double *u) const;
+  int fold_axis(double *u, int n) const;
+  int fold_axis(double *u) const { return fold_axis(u, n_); }
 
   // For benchmarks: the cost of the parts of the pair sweep of the last
   // rhs() state (call rhs() first): the sweep doing only the neighbour
@@ -152,13 +206,17 @@ private:
   template <Geometry G, bool Strength, bool Heat> void forces(double *f);
   template <Geometry G> void density_sweep();
   void load_state(const double *u);
+  // Particle row ui's position as the sweep sees it (axis-folded, periodic-
+  // wrapped); returns -1 when the state has r < 0 (seen mirrored), else 1.
+  signed char position_of(const double *ui, double *x) const;
+  // The images of a particle at (folded, wrapped) axial coordinate z:
+  // emit(mirror, shift, z of the image), in the order make_ghosts makes them.
+  template <class F> void for_each_image(double z, F emit) const;
   void make_ghosts();
   void sort_particles(const double *u);
-  void cell_axes(int *axes) const;
   void setup_blocks();
   long straddle_cost(int s) const;
-  void split_balanced(int k0, int k1, int nb, std::vector<int> &begin,
-                      const std::vector<double> *fractions = nullptr) const;
+  void split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const;
   void equation_of_state();
 
   PhysicsOptions opt_;
@@ -194,10 +252,15 @@ private:
   std::vector<double> rates_, accel_k_, max_mu_k_; // the sweep's results in internal order
   std::vector<int> block_begin_;  // the sweep's blocks of sorted particles (all of them)
   std::vector<int> share_begin_;  // the blocks of this process's share
-  int part_ = 0, parts_ = 1;      // set_partition
-  std::vector<double> share_fractions_{1.0};
+  bool has_domain_ = false;       // set_domain
+  Domain domain_;
+  CellGrid::Rows rows_;           // of the domain's frame
+  DensityCompletion *completion_ = nullptr;
+  std::vector<double> rho_given_; // scratch of the density completion
+  int axes_[3] = {0, 1, 2};
+  bool axes_chosen_ = false;
   double sweep_seconds_ = 0.0;
-  std::vector<int> computed_;     // state indices of the share's particles, increasing
+  std::vector<int> computed_;     // input indices of the share's particles, increasing
   std::vector<char> share_mark_;  // scratch of setup_blocks
   std::vector<long> block_cost_;  // scratch of setup_blocks
   int max_candidates_ = 0;        // most forward candidates of any particle
@@ -211,5 +274,45 @@ private:
   Profiler *profiler_ = nullptr;
   struct Timed; // RAII phase timer
 };
+
+// The boundaries (parts + 1 slow-axis coordinates, -inf .. +inf) of slabs
+// of whole rows holding the given fractions of the weight, where
+// weight[b] is that of rows [b * rows_per_bin, (b + 1) * rows_per_bin) of
+// `rows` (e.g. SphModel::add_row_costs): each boundary at the row edge
+// nearest its target.
+std::vector<double> slab_bounds(const CellGrid::Rows &rows, const std::vector<double> &weight, double rows_per_bin,
+                                const std::vector<double> &fractions);
+
+template <class F> void SphModel::for_each_image(double z, F emit) const
+{
+  const double rc = opt_.cutoff * opt_.h;
+  if (opt_.mirror_z && std::abs(z - opt_.mirror_z0) < rc) emit(1, 0.0, 2.0 * opt_.mirror_z0 - z);
+  if (opt_.periodic_z) {
+    const double L = opt_.periodic_zmax - opt_.periodic_zmin;
+    if (z - opt_.periodic_zmin < rc) emit(0, L, z + L);
+    if (opt_.periodic_zmax - z < rc) emit(0, -L, z - L);
+  }
+}
+
+template <class F> void SphModel::for_each_row(const double *u, int n, F emit) const
+{
+  const int dim = layout_.dim, nf = layout_.nfields, slow = axes_[dim - 1];
+  for (int i = 0; i < n; ++i) {
+    double x[3];
+    position_of(u + std::size_t(nf) * i, x);
+    const double own = rows_(x[slow]);
+    if (slow != dim - 1 || !(opt_.mirror_z || opt_.periodic_z)) { // images share the row
+      emit(i, own);
+      continue;
+    }
+    double r[4] = {own};
+    int nr = 1;
+    for_each_image(x[slow], [&](int, double, double z) { r[nr++] = rows_(z); });
+    for (int a = 1; a < nr; ++a) // insertion sort of at most 3 images
+      for (int b = a; b > 0 && r[b] < r[b - 1]; --b) std::swap(r[b], r[b - 1]);
+    for (int k = 0; k < nr; ++k)
+      if (k == 0 || r[k] != r[k - 1]) emit(i, r[k]);
+  }
+}
 
 } // namespace csph

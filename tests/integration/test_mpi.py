@@ -3,7 +3,10 @@
 # timeout: 900
 """MPI: `mpiexec -n 2` (and 3) gives the one-rank answer bit for bit.
 
-Scenes with every kind of particle the model has: the reduced spherical
+The state is distributed by spatial domain (integrate/distribution.hpp):
+each rank holds its slab and a halo, and particles migrate between the
+ranks as they move (checked from the run's summary line). Scenes with
+every kind of particle the model has: the reduced spherical
 Noh in RZ (mirror ghosts at z = 0), the periodic RZ cylinder (periodic
 ghosts), the reduced copper-on-aluminium impact (two materials, strength,
 radial return) and the 1D Noh. For each, every dataset of every snapshot
@@ -15,6 +18,7 @@ bitwise where the uninterrupted one-rank run does. The detectors stop a
 input on 2 ranks is one line, exit 2.
 """
 import os
+import re
 
 import h5py
 
@@ -73,6 +77,16 @@ for name, args, rank_counts in SCENES:
             C.check(False, "%s on %d ranks failed (%d): %s" % (name, ranks, code, err.strip()[-300:]))
             continue
         ok, n, diff = same_files(one, many)
+        # Distributed memory: a rank holds its share and a halo, not the
+        # whole state (the reduced scenes other than the spherical Noh are
+        # only a few cutoffs long, or periodic over 8 cm: a halo covers
+        # them), and the particles migrate between the ranks.
+        line = [l for l in out.splitlines() if "migrations between the ranks" in l]
+        m = re.search(r"held \(share \+ halo\) (\d+)\.\.(\d+) of (\d+) particles per rank; (\d+) migrations",
+                      line[-1]) if line else None
+        C.check(m is not None and int(m.group(4)) > 0
+                and (name != "noh-spherical-rz" or int(m.group(2)) < 0.7 * int(m.group(3))),
+                "%s on %d ranks: %s" % (name, ranks, line[-1].strip() if line else "no summary line"))
         done1 = [l for l in out1.splitlines() if "done:" in l][-1].split(",")[0]
         C.check(ok and n > 0, "%s: %d ranks vs 1: %d datasets bitwise identical%s (%s; %.1f s vs %.1f s)"
                 % (name, ranks, n, "" if ok else ", differing: " + diff, done1, wall, wall1))

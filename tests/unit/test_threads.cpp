@@ -179,61 +179,138 @@ TEST_CASE("rhs() is bitwise identical on 1, 2 and 3 threads", "[threads]")
   omp_set_num_threads(saved);
 }
 
-TEST_CASE("the shares of 2, 3 and 5 ranks, even or not, cover every particle once, with the one-process rates bit for bit",
+namespace {
+// What a rank's owner supplies with summation density: the densities of
+// its halo particles, as the ranks whose shares hold them computed them.
+struct GivenDensities : SphModel::DensityCompletion {
+  const std::vector<double> *whole = nullptr; // the whole-state densities
+  const std::vector<int> *index = nullptr;    // state index of each particle given
+  std::vector<char> computed;                 // per particle given: in the share
+  void complete(double *rho) override
+  {
+    for (std::size_t k = 0; k < index->size(); ++k)
+      if (!computed[k]) rho[k] = (*whole)[(*index)[k]];
+  }
+};
+} // namespace
+
+TEST_CASE("a share and its halo give the whole-state rates bit for bit: 2, 3 and 5 slabs, even or not",
           "[threads][mpi]")
 {
-  // What mpiexec -n R relies on (SphModel::set_partition): each rank sweeps
-  // its share of the cell order; together the shares compute each particle
-  // exactly once, with the same bits as one process, and the step limits
-  // combine (min, lowest index) to the one-process limits.
+  // What mpiexec -n R relies on (integrate/distribution.hpp): a rank holds
+  // only the particles of its slab of the slowest cell axis and those that
+  // halo_parts() says it needs (within a cutoff of the slab, images
+  // included), binned in the frame of the whole state. Together the slabs
+  // compute each particle exactly once, with the one-process bits, and the
+  // step limits combine (min, lowest state index) to the one-process limits.
   const int saved = omp_get_max_threads();
   const Case cases[] = {
       {"rz gas, mirror z", Geometry::rz, false, true, 0.0, 0.0, false, true},
       {"rz strength, heat flux, periodic z", Geometry::rz, true, true, 0.5, 1.0, true},
-      {"cart3d gas, summation density", Geometry::cart3d, false, false},
+      {"rz gas, summation density, mirror z", Geometry::rz, false, false, 0.0, 0.0, false, true},
+      {"cart3d gas, summation density, periodic z", Geometry::cart3d, false, false, 0.0, 0.0, true},
+      {"cyl1d gas, heat flux", Geometry::cyl1d, false, true, 0.5, 1.0},
   };
   for (const Case &c : cases) {
     const Setup s = make_setup(c, 23);
-    const int n = s.init.constants.size(), nf = s.layout.nfields;
+    const int n = s.init.constants.size(), nf = s.layout.nfields, dim = s.layout.dim;
+    omp_set_num_threads(1);
+    SphModel whole(s.opt, s.layout, s.materials, s.init.constants);
+    std::vector<double> f_whole(s.u.size());
+    whole.rhs(s.u.data(), f_whole.data());
     const Result one = evaluate(s, 1);
-    for (int parts : {2, 3, 5, -3}) { // -3: three uneven shares (what rebalancing does)
+    REQUIRE(same_bits(f_whole, one.f));
+    SphModel::Domain frame;
+    whole.point_bounds(s.u.data(), n, frame.frame.lo, frame.frame.hi);
+    whole.set_domain(frame);
+    const int slow = whole.cell_axes()[dim - 1];
+    std::vector<double> x_slow(n);
+    for (int i = 0; i < n; ++i) {
+      x_slow[i] = s.u[size_t(nf) * i + s.layout.pos + slow];
+      if (slow == 0 && is_cylindrical(c.g)) x_slow[i] = std::abs(x_slow[i]); // r < 0: the ring at |r|
+    }
+    std::sort(x_slow.begin(), x_slow.end());
+    for (int parts : {2, 3, 5, -3}) { // -3: three uneven slabs (what balancing by measured times does)
       const bool uneven = parts < 0;
       parts = std::abs(parts);
-      INFO(c.name << ", " << parts << (uneven ? " uneven" : "") << " shares");
+      INFO(c.name << ", " << parts << (uneven ? " uneven" : "") << " slabs");
+      std::vector<double> bounds(parts + 1, std::numeric_limits<double>::infinity());
+      bounds[0] = -bounds[0];
+      const double fraction[3] = {0.15, 0.6, 0.25};
+      double at = 0.0;
+      for (int q = 1; q < parts; ++q) {
+        at += uneven ? fraction[q - 1] : 1.0 / parts;
+        bounds[q] = x_slow[size_t(at * n)];
+      }
+      std::vector<int> offset, need;
+      whole.halo_parts(s.u.data(), n, bounds, 0, offset, need);
       std::vector<int> times_computed(n, 0);
       std::vector<double> f(s.u.size(), std::nan(""));
       StepLimits L;
       L.courant = L.force = std::numeric_limits<double>::infinity();
-      long pairs = 0, smallest_share = n;
+      long smallest_share = n, largest_halo = 0;
       for (int part = 0; part < parts; ++part) {
         omp_set_num_threads(part % 2 ? 2 : 1); // threads within a share too
-        SphModel model(s.opt, s.layout, s.materials, s.init.constants);
-        model.set_partition(part, parts);
-        if (uneven) model.set_share_fractions({0.15, 0.6, 0.25});
-        std::vector<double> g(s.u.size(), std::nan(""));
-        model.rhs(s.u.data(), g.data());
-        for (int i : model.computed()) {
+        std::vector<int> index; // the particles this part holds, in increasing state index
+        for (int i = 0; i < n; ++i)
+          if (std::find(need.begin() + offset[i], need.begin() + offset[i + 1], part) != need.begin() + offset[i + 1])
+            index.push_back(i);
+        ParticleConstants pc;
+        std::vector<double> u;
+        for (int i : index) {
+          pc.mass.push_back(s.init.constants.mass[i]);
+          pc.material.push_back(s.init.constants.material[i]);
+          pc.id.push_back(s.init.constants.id[i]);
+          u.insert(u.end(), s.u.begin() + size_t(nf) * i, s.u.begin() + size_t(nf) * (i + 1));
+        }
+        SphModel model(s.opt, s.layout, s.materials, pc);
+        model.set_cell_axes(whole.cell_axes());
+        SphModel::Domain d = frame;
+        d.share_begin = bounds[part];
+        d.share_end = bounds[part + 1];
+        model.set_domain(d);
+        GivenDensities given;
+        given.whole = &one.rho;
+        given.index = &index;
+        struct Marker : SphModel::DensityCompletion { // the share is known once rhs() has binned
+          GivenDensities *g;
+          const SphModel *m;
+          void complete(double *rho) override
+          {
+            g->computed.assign(g->index->size(), 0);
+            for (int k : m->computed()) g->computed[k] = 1;
+            g->complete(rho);
+          }
+        } marker;
+        marker.g = &given;
+        marker.m = &model;
+        model.set_density_completion(&marker);
+        std::vector<double> g(u.size(), std::nan(""));
+        model.rhs(u.data(), g.data());
+        for (int k : model.computed()) {
+          const int i = index[k];
           ++times_computed[i];
-          std::memcpy(&f[size_t(nf) * i], &g[size_t(nf) * i], nf * sizeof(double));
+          std::memcpy(&f[size_t(nf) * i], &g[size_t(nf) * k], nf * sizeof(double));
+          CHECK(std::memcmp(&model.density()[k], &one.rho[i], sizeof(double)) == 0);
+          CHECK(std::memcmp(&model.pressure()[k], &one.p[i], sizeof(double)) == 0);
         }
         smallest_share = std::min<long>(smallest_share, long(model.computed().size()));
-        pairs += model.pair_count();
+        largest_halo = std::max<long>(largest_halo, long(index.size() - model.computed().size()));
         const StepLimits &M = model.step_limits();
-        if (M.courant < L.courant || (M.courant == L.courant && M.courant_particle < L.courant_particle)) {
+        auto global = [&](int k) { return k >= 0 ? index[k] : -1; };
+        if (M.courant < L.courant || (M.courant == L.courant && global(M.courant_particle) < L.courant_particle)) {
           L.courant = M.courant;
-          L.courant_particle = M.courant_particle;
+          L.courant_particle = global(M.courant_particle);
         }
-        if (M.force < L.force || (M.force == L.force && M.force_particle < L.force_particle)) {
+        if (M.force < L.force || (M.force == L.force && global(M.force_particle) < L.force_particle)) {
           L.force = M.force;
-          L.force_particle = M.force_particle;
+          L.force_particle = global(M.force_particle);
         }
-        CHECK(same_bits(model.density(), one.rho)); // derived fields: every particle on every rank
-        CHECK(same_bits(model.pressure(), one.p));
       }
       CHECK(std::all_of(times_computed.begin(), times_computed.end(), [](int t) { return t == 1; }));
       CHECK(smallest_share > n / (uneven ? 10 : 2 * parts)); // the work is divided, not repeated
+      CHECK(largest_halo < n / 2);                           // and so is the memory
       CHECK(same_bits(f, one.f));
-      CHECK(pairs == one.pairs);
       CHECK(std::memcmp(&L.courant, &one.limits.courant, sizeof(double)) == 0);
       CHECK(std::memcmp(&L.force, &one.limits.force, sizeof(double)) == 0);
       CHECK(L.courant_particle == one.limits.courant_particle);
