@@ -3,7 +3,7 @@
 # N x N tori (1 per h, h = 1; N = 1000 by default: 1e6 particles) run for 2
 # time steps, peak RSS from /usr/bin/time (with CSPH_BENCH_RANKS=R > 1 the
 # run is on R MPI ranks and the figure is the largest rank's: every rank
-# holds the whole state, see README "Threads, MPI ranks, clusters").
+# holds its slab and halo, see README "Threads, MPI ranks, clusters").
 #
 #   memory_csph.sh CSPH_BINARY OUTPUT_DIR [N]
 set -u

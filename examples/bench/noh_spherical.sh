@@ -3,7 +3,8 @@
 # thread, 1 rank x 2 threads and 2 MPI ranks x 1 thread: wall time, steps,
 # particle-steps per second, the speed-up over the first configuration,
 # and the -log_view profile (events NeighbourSearch, PairKernel,
-# EOSStrength, ForcesRates, StateGather, RatesExchange, RHSEval) of each
+# EOSStrength, ForcesRates, HaloExchange, HaloGraph, RatesExchange, Migration,
+# RHSEval) of each
 # run. Also the CPU time and the CPU share the run got ((user + sys) / wall
 # / cores used: below 1 means the machine was busy with other work, which
 # bounds any speed-up). The runs' outputs are compared: every configuration
@@ -67,7 +68,7 @@ PY
     "$same" "$([ $status = 0 ] || echo "  (exit status $status)")" >> "$REPORT"
   {
     echo "#   $r rank(s) x $t thread(s): -log_view events (count, max time s over ranks, max/min ratio, % of total)"
-    awk '$1 ~ /^(NeighbourSearch|PairKernel|EOSStrength|ForcesRates|StateGather|RatesExchange|RHSEval|TSStep)$/ {printf "#     %-16s %7s %10s %5s %4s%%\n", $1, $2, $4, $5, $11}' "$log"
+    awk '$1 ~ /^(NeighbourSearch|PairKernel|EOSStrength|ForcesRates|HaloExchange|HaloGraph|RatesExchange|Migration|RHSEval|TSStep)$/ {printf "#     %-16s %7s %10s %5s %4s%%\n", $1, $2, $4, $5, $11}' "$log"
   } >> "$REPORT.events"
 done
 cat "$REPORT.events" >> "$REPORT" && rm -f "$REPORT.events"

@@ -34,18 +34,20 @@ PetscErrorCode make_sf(MPI_Comm comm, PetscInt nroots, const std::vector<PetscSF
   PetscFunctionReturn(0);
 }
 
-// MPI_MINLOC over (value, state index), then the id of the winner.
-PetscErrorCode ranked_min(MPI_Comm comm, double value, int index, int id, RankedMin *out)
+// MPI_MINLOC over (value, state index) of n entries, then the ids of the winners.
+PetscErrorCode ranked_min(MPI_Comm comm, int n, const double *value, const int *index, const int *id, RankedMin *out)
 {
   PetscFunctionBeginUser;
-  struct {
+  struct Pair {
     double value;
     int index;
-  } v = {value, index < 0 ? INT_MAX : index};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE_INT, MPI_MINLOC, comm));
-  int winner_id = (index >= 0 && v.index == index) ? id : -1;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &winner_id, 1, MPI_INT, MPI_MAX, comm));
-  *out = {v.value, v.index == INT_MAX ? -1 : v.index, winner_id};
+  } v[3];
+  int winner_id[3];
+  for (int k = 0; k < n; ++k) v[k] = {value[k], index[k] < 0 ? INT_MAX : index[k]};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE_INT, MPI_MINLOC, comm));
+  for (int k = 0; k < n; ++k) winner_id[k] = (index[k] >= 0 && v[k].index == index[k]) ? id[k] : -1;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, winner_id, n, MPI_INT, MPI_MAX, comm));
+  for (int k = 0; k < n; ++k) out[k] = {v[k].value, v[k].index == INT_MAX ? -1 : v[k].index, winner_id[k]};
   PetscFunctionReturn(0);
 }
 
@@ -263,6 +265,24 @@ void Distribution::complete(double *rho)
 PetscErrorCode Distribution::evaluate(const double *u, double *f)
 {
   PetscFunctionBeginUser;
+  if (size_ == 1) { // one rank: the whole state, in place (the same bits as a domain of it)
+    if (!halo_valid_) {
+      model_->set_constants(owned_const_);
+      model_->clear_domain();
+      model_->set_density_completion(nullptr);
+      local_ = owned_;
+      halo_valid_ = true;
+    }
+    model_->rhs(u, f);
+    derived_.resize(std::size_t(owned()) * 3);
+    for (int i = 0; i < owned(); ++i) {
+      derived_[3 * i] = model_->density()[i];
+      derived_[3 * i + 1] = model_->pressure()[i];
+      derived_[3 * i + 2] = model_->sound_speed()[i];
+    }
+    PetscCall(combine_limits());
+    PetscFunctionReturn(0);
+  }
   PetscCall(PetscLogEventBegin(halo_event_, 0, 0, 0, 0));
   PetscCall(set_frame(u));
   int rebuild = !halo_valid_;
@@ -305,14 +325,24 @@ PetscErrorCode Distribution::evaluate(const double *u, double *f)
     std::memcpy(f + std::size_t(nf_) * i, r, sizeof(double) * nf_);
     std::memcpy(derived_.data() + 3 * i, r + nf_, sizeof(double) * 3);
   }
+  PetscCall(combine_limits());
+  PetscCall(PetscLogEventEnd(rates_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Distribution::combine_limits()
+{
+  PetscFunctionBeginUser;
   const StepLimits &L = model_->step_limits();
   const ParticleConstants &c = model_->constants();
-  auto global = [&](int i) { return i >= 0 ? local_[i] : -1; };
-  auto id = [&](int i) { return i >= 0 ? c.id[i] : -1; };
-  PetscCall(ranked_min(comm_, L.courant, global(L.courant_particle), id(L.courant_particle), &limits_[0]));
-  PetscCall(ranked_min(comm_, L.force, global(L.force_particle), id(L.force_particle), &limits_[1]));
-  PetscCall(ranked_min(comm_, L.axis, global(L.axis_particle), id(L.axis_particle), &limits_[2]));
-  PetscCall(PetscLogEventEnd(rates_event_, 0, 0, 0, 0));
+  const double value[3] = {L.courant, L.force, L.axis};
+  const int at[3] = {L.courant_particle, L.force_particle, L.axis_particle};
+  int index[3], id[3];
+  for (int k = 0; k < 3; ++k) {
+    index[k] = at[k] >= 0 ? local_[at[k]] : -1;
+    id[k] = at[k] >= 0 ? c.id[at[k]] : -1;
+  }
+  PetscCall(ranked_min(comm_, 3, value, index, id, limits_));
   PetscFunctionReturn(0);
 }
 
@@ -326,7 +356,8 @@ PetscErrorCode Distribution::min_over_owned(const std::vector<double> &value, Ra
       best = value[i];
       at = i;
     }
-  PetscCall(ranked_min(comm_, best, at >= 0 ? owned_[at] : -1, at >= 0 ? owned_const_.id[at] : -1, out));
+  const int index = at >= 0 ? owned_[at] : -1, id = at >= 0 ? owned_const_.id[at] : -1;
+  PetscCall(ranked_min(comm_, 1, &best, &index, &id, out));
   PetscFunctionReturn(0);
 }
 
@@ -425,6 +456,7 @@ PetscErrorCode Distribution::migrate(const double *u)
     std::memcpy(owned_u_.data() + std::size_t(nf_) * k, r + 4, sizeof(double) * nf_);
   }
   PetscCall(build_natural());
+  derived_.clear();
   halo_valid_ = return_valid_ = false;
   sweep_seconds_ = 0.0;
   steps_since_check_ = 0;
@@ -438,7 +470,9 @@ PetscErrorCode Distribution::to_natural(const double *u, bool with_derived, Natu
   PetscFunctionBeginUser;
   const int rec = nf_ + 3;
   std::vector<double> &mine = record_out_;
-  mine.assign(std::size_t(owned()) * rec, 0.0);
+  // Derived fields of the current owners (none yet after a migration: NaN).
+  mine.assign(std::size_t(owned()) * rec, std::numeric_limits<double>::quiet_NaN());
+  with_derived = with_derived && derived_.size() == std::size_t(owned()) * 3;
   for (int i = 0; i < owned(); ++i) {
     std::memcpy(mine.data() + std::size_t(i) * rec, u + std::size_t(nf_) * i, sizeof(double) * nf_);
     if (with_derived) std::memcpy(mine.data() + std::size_t(i) * rec + nf_, derived_.data() + 3 * i, sizeof(double) * 3);

@@ -116,6 +116,7 @@ private:
   PetscErrorCode build_halo(const double *u);
   PetscErrorCode build_return();
   PetscErrorCode build_natural();
+  PetscErrorCode combine_limits(); // the model's step limits over all ranks
   // Rows of the frame per entry of a histogram over them, and its entries.
   std::pair<double, std::size_t> row_bins() const;
   void place_bounds(const std::vector<double> &weight, const std::vector<double> &fractions);

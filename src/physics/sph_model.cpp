@@ -307,7 +307,8 @@ void SphModel::make_ghosts()
 // lattice scene lists its particles along one axis, then the next). From
 // the steps between consecutive particles of the state: the axis with the
 // largest median |step| first (the median is 0 along axes the state walks
-// slowly), ties by the mean. A function of the state only. Small counts
+// slowly), ties by the mean. Chosen once, from the initial state (and kept
+// in checkpoints): the order of the sums depends on it. Small counts
 // keep r (axis 0) fastest: their data stay in cache anyway, and blocks of
 // the cell order then cut the (r, z) half-plane across the shorter extent
 // of a body centred on the axis.

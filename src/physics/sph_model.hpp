@@ -166,7 +166,7 @@ public:
   bool cell_axes_chosen() const { return axes_chosen_; }
 
   // Of the last rhs(): the limits on the time step over the particles it
-  // computed, and the derived fields of every particle (state order).
+  // computed, and the derived fields of every particle given (input order).
   const StepLimits &step_limits() const { return limits_; }
   const std::vector<double> &density() const { return rho_out_; }
   const std::vector<double> &pressure() const { return p_out_; }
@@ -228,7 +228,7 @@ private:
   bool strength_ = false;
   double norm_ = 1.0; // kernel normalisation for the geometry
 
-  // Input order: the owned particles in state order, then the ghosts.
+  // Input order: the particles given (state order), then the ghosts.
   std::vector<double> xin_[3];            // positions (axis-folded, periodic-wrapped)
   std::vector<signed char> sign_in_;      // -1: the state has r < 0, seen here mirrored
   std::vector<int> ghost_source_;         // for ghost g: owned particle it images
