@@ -225,10 +225,10 @@ PetscErrorCode Integrator::pre_step(TS ts)
     // overshooting to rho <= 0 within one explicit step.
     RankedMin density = {std::numeric_limits<double>::infinity(), -1, -1};
     const StateLayout &SL = I->model_.layout();
+    const int n = I->dist_.owned();
+    std::vector<double> &ratio = I->ratio_;
+    ratio.assign(n, std::numeric_limits<double>::infinity());
     if (SL.rho >= 0) {
-      const int n = I->dist_.owned();
-      std::vector<double> &ratio = I->ratio_;
-      ratio.assign(n, std::numeric_limits<double>::infinity());
       for (int i = 0; i < n; ++i) { // this rank's particles
         const double rho = I->good_u_[std::size_t(SL.nfields) * i + SL.rho];
         const double rate = std::abs(I->cache_f_[std::size_t(SL.nfields) * i + SL.rho]);

@@ -7,11 +7,13 @@ The state is distributed by spatial domain (integrate/distribution.hpp):
 each rank holds its slab and a halo, and particles migrate between the
 ranks as they move (checked from the run's summary line). Scenes with
 every kind of particle the model has: the reduced spherical
-Noh in RZ (mirror ghosts at z = 0), the periodic RZ cylinder (periodic
-ghosts), the reduced copper-on-aluminium impact (two materials, strength,
-radial return) and the 1D Noh. For each, every dataset of every snapshot
-written on 2 ranks (and, for the impact, 3 ranks: an odd split) equals the
-one-rank file byte for byte. Checkpoints written on 1 and 2 ranks are the
+Noh in RZ (mirror ghosts at z = 0), the same with summation density (the
+halo's densities come from the ranks that computed them), the periodic RZ
+cylinder (periodic ghosts), the reduced copper-on-aluminium impact (two
+materials, strength, radial return) and the 1D Noh. For each, every
+dataset of every snapshot written on 2 ranks (and, for the summation Noh
+and the impact, 3 ranks: an odd split) equals the one-rank file byte for
+byte. Checkpoints written on 1 and 2 ranks are the
 same (datasets and checksum), and a restart on the other rank count ends
 bitwise where the uninterrupted one-rank run does. The detectors stop a
 2-rank run with the one-rank message, exit 3 and the last good state; bad
@@ -60,6 +62,9 @@ def same_files(a, b):
 SCENES = [
     ("noh-spherical-rz", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 2.8, "-ts_max_time", 20,
                           "-csph_snapshot_dt", 10], (2,)),
+    # Summation density: the halo's densities come from the ranks that computed them.
+    ("noh-spherical-rz-summation", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 2.8,
+                                    "-ts_max_time", 20, "-csph_snapshot_dt", 10, "-csph_density", "summation"], (2, 3)),
     ("noh-cylindrical-rz-periodic", ["-options_file", csph_run.options("noh-cylindrical-rz-periodic"),
                                      "-csph_body0_hi", "40,8", "-ts_max_time", 10, "-csph_snapshot_dt", 5], (2,)),
     ("impact-cu-al", ["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064, "-ts_max_time", 1,
@@ -85,7 +90,7 @@ for name, args, rank_counts in SCENES:
         m = re.search(r"held \(share \+ halo\) (\d+)\.\.(\d+) of (\d+) particles per rank; (\d+) migrations",
                       line[-1]) if line else None
         C.check(m is not None and int(m.group(4)) > 0
-                and (name != "noh-spherical-rz" or int(m.group(2)) < 0.7 * int(m.group(3))),
+                and (not name.startswith("noh-spherical-rz") or int(m.group(2)) < 0.7 * int(m.group(3))),
                 "%s on %d ranks: %s" % (name, ranks, line[-1].strip() if line else "no summary line"))
         done1 = [l for l in out1.splitlines() if "done:" in l][-1].split(",")[0]
         C.check(ok and n > 0, "%s: %d ranks vs 1: %d datasets bitwise identical%s (%s; %.1f s vs %.1f s)"
