@@ -76,7 +76,9 @@ PetscErrorCode Distribution::setup(MPI_Comm comm, SphModel &model, const std::ve
   nf_ = model.layout().nfields;
   const int n = constants.size();
   PetscCall(Partition::make(comm, n, &natural_));
-  auto slice = [](const auto &v, int first, int count) { return std::vector<typename std::decay_t<decltype(v)>::value_type>(v.begin() + first, v.begin() + first + count); };
+  auto slice = [](const auto &v, int first, int count) {
+    return std::decay_t<decltype(v)>(v.begin() + first, v.begin() + first + count);
+  };
   natural_const_.mass = slice(constants.mass, natural_.first, natural_.count);
   natural_const_.material = slice(constants.material, natural_.first, natural_.count);
   natural_const_.id = slice(constants.id, natural_.first, natural_.count);

@@ -59,6 +59,7 @@ public:
   const std::vector<int> &owned_index() const { return owned_; } // state indices, increasing
   const ParticleConstants &owned_constants() const { return owned_const_; }
   const std::vector<double> &owned_state() const { return owned_u_; } // after setup() / migrate()
+  void drop_owned_state() { std::vector<double>().swap(owned_u_); }   // once it is in the Vec
 
   // f (owned x nfields) = the rates of the owned particles at the owned
   // state u; derived(): rho, p, c of each owned particle; the step limits

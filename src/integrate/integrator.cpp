@@ -396,6 +396,7 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   const ParticleConstants all = model_.constants();
   PetscCall(dist_.setup(comm, model_, state, all));
   PetscCall(create_ts(dist_.owned_state(), t0, step0, dt0 > 0 ? dt0 : 1e-3));
+  dist_.drop_owned_state();
   if (dt0 > 0) PetscCall(TSSetTimeStep(ts_, dt0)); // TSSetFromOptions may have set -ts_dt
   PetscReal tmax;
   PetscCall(TSGetMaxTime(ts_, &tmax));
@@ -481,6 +482,7 @@ PetscErrorCode Integrator::run()
     PetscCall(dist_.migrate(u));
     PetscCall(VecRestoreArrayRead(U_, &u));
     PetscCall(create_ts(dist_.owned_state(), t, step, dt));
+    dist_.drop_owned_state();
     PetscCall(TSSetTimeStep(ts_, dt));
   }
   TSConvergedReason reason;
