@@ -394,7 +394,7 @@ PetscErrorCode Distribution::migrate(const double *u)
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(migrate_event_, 0, 0, 0, 0));
   // The shares' work fractions, corrected by the measured sweep times (a
-  // rank slower than the mean gets less; damped, within [1/2, 2] of equal).
+  // rank slower than the mean gets less; damped, within [2/3, 3/2] of equal).
   std::vector<double> seconds(size_);
   PetscCallMPI(MPI_Allgather(&sweep_seconds_, 1, MPI_DOUBLE, seconds.data(), 1, MPI_DOUBLE, comm_));
   double mean = 0.0;
@@ -403,7 +403,7 @@ PetscErrorCode Distribution::migrate(const double *u)
     double sum = 0.0;
     for (int q = 0; q < size_; ++q) {
       fractions_[q] *= std::sqrt(mean / std::max(seconds[q], 1e-3 * mean));
-      fractions_[q] = std::min(2.0 / size_, std::max(0.5 / size_, fractions_[q]));
+      fractions_[q] = std::min(1.5 / size_, std::max(1.0 / (1.5 * size_), fractions_[q]));
       sum += fractions_[q];
     }
     for (double &x : fractions_) x /= sum;

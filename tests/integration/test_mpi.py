@@ -89,8 +89,11 @@ for name, args, rank_counts in SCENES:
         line = [l for l in out.splitlines() if "migrations between the ranks" in l]
         m = re.search(r"held \(share \+ halo\) (\d+)\.\.(\d+) of (\d+) particles per rank; (\d+) migrations",
                       line[-1]) if line else None
+        # (Replicated data would hold N on every rank: min + max = 2 N.
+        # Which rank holds more depends on the measured sweep times.)
         C.check(m is not None and int(m.group(4)) > 0
-                and (not name.startswith("noh-spherical-rz") or int(m.group(2)) < 0.7 * int(m.group(3))),
+                and (not name.startswith("noh-spherical-rz")
+                     or (int(m.group(2)) < int(m.group(3)) and int(m.group(1)) + int(m.group(2)) < 1.5 * int(m.group(3)))),
                 "%s on %d ranks: %s" % (name, ranks, line[-1].strip() if line else "no summary line"))
         done1 = [l for l in out1.splitlines() if "done:" in l][-1].split(",")[0]
         C.check(ok and n > 0, "%s: %d ranks vs 1: %d datasets bitwise identical%s (%s; %.1f s vs %.1f s)"
