@@ -289,11 +289,10 @@ PetscErrorCode Distribution::evaluate(const double *u, double *f)
   PetscCall(set_frame(u));
   int rebuild = !halo_valid_;
   if (!rebuild) { // is every particle sent wherever it is needed now?
-    std::vector<int> off, parts;
-    model_->halo_parts(u, owned(), bounds_, 0, off, parts);
+    model_->halo_parts(u, owned(), bounds_, 0, need_off_, need_);
     for (int i = 0; i < owned() && !rebuild; ++i)
-      rebuild = !std::includes(send_.begin() + send_off_[i], send_.begin() + send_off_[i + 1], parts.begin() + off[i],
-                               parts.begin() + off[i + 1]);
+      rebuild = !std::includes(send_.begin() + send_off_[i], send_.begin() + send_off_[i + 1],
+                               need_.begin() + need_off_[i], need_.begin() + need_off_[i + 1]);
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &rebuild, 1, MPI_INT, MPI_LOR, comm_));
   if (rebuild) PetscCall(build_halo(u));

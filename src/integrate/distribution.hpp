@@ -52,6 +52,8 @@ public:
 
   // From the whole state (every rank passes the same): places the shares
   // (equal particle counts per share) and keeps this rank's particles.
+  // constants may be the model's own: they are read before the model's
+  // constants are replaced (by those of the halo, at the first evaluation).
   PetscErrorCode setup(MPI_Comm comm, SphModel &model, const std::vector<double> &state,
                        const ParticleConstants &constants);
   int owned() const { return int(owned_.size()); }
@@ -141,6 +143,7 @@ private:
   PetscSF halo_sf_ = nullptr;           // roots: owned slots; leaves: local_
   std::vector<double> local_u_, local_f_;
   bool halo_valid_ = false;
+  std::vector<int> need_off_, need_;    // scratch of the per-evaluation check
 
   // Return of the rates: leaves the computed particles, roots owned slots.
   PetscSF return_sf_ = nullptr;

@@ -393,8 +393,7 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   }
   model_.set_profiler(&profiler_);
   // Every rank has the whole initial state; it keeps its share.
-  const ParticleConstants all = model_.constants();
-  PetscCall(dist_.setup(comm, model_, state, all));
+  PetscCall(dist_.setup(comm, model_, state, model_.constants()));
   PetscCall(create_ts(dist_.owned_state(), t0, step0, dt0 > 0 ? dt0 : 1e-3));
   dist_.drop_owned_state();
   if (dt0 > 0) PetscCall(TSSetTimeStep(ts_, dt0)); // TSSetFromOptions may have set -ts_dt

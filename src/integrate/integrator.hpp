@@ -141,7 +141,6 @@ private:
 
 public:
   long rhs_evaluations() const { return rhs_evaluations_; }
-  const SphModel &model() const { return model_; }
   // The totals at the first call (the reference of the conservation monitor).
   const Totals &first_totals(const Totals &now)
   {

@@ -355,12 +355,27 @@ void SphModel::set_domain(const Domain &d)
   rows_ = CellGrid::rows(layout_.dim, opt_.cutoff * opt_.h, axes_, domain_.frame);
 }
 
+namespace {
+// The first part q whose boundary row row[q + 1] lies beyond r (row: the
+// rows of the parts' boundaries, -inf .. +inf).
+int first_part_above(const std::vector<double> &row, double r)
+{
+  return int(std::upper_bound(row.begin() + 1, row.end() - 1, r) - row.begin()) - 1;
+}
+} // namespace
+
+std::vector<double> SphModel::bound_rows(const std::vector<double> &bounds) const
+{
+  std::vector<double> row(bounds.size());
+  for (std::size_t q = 0; q < bounds.size(); ++q) row[q] = rows_(bounds[q]);
+  return row;
+}
+
 void SphModel::halo_parts(const double *u, int n, const std::vector<double> &bounds, int extra,
                           std::vector<int> &offset, std::vector<int> &parts) const
 {
   const int nparts = int(bounds.size()) - 1;
-  std::vector<double> row(bounds.size());
-  for (std::size_t q = 0; q < bounds.size(); ++q) row[q] = rows_(bounds[q]);
+  const std::vector<double> row = bound_rows(bounds);
   const double margin = rows_.sub + extra; // points closer than the cutoff are at most sub rows apart
   offset.assign(n + 1, 0);
   parts.clear();
@@ -371,7 +386,7 @@ void SphModel::halo_parts(const double *u, int n, const std::vector<double> &bou
       last_i = i;
     }
     // Parts q with row[q] - margin <= r < row[q + 1] + margin: a range.
-    int q = int(std::upper_bound(row.begin() + 1, row.end() - 1, r - margin) - row.begin()) - 1;
+    int q = first_part_above(row, r - margin);
     for (; q < nparts && row[q] - margin <= r; ++q) {
       bool seen = false;
       for (int t = offset[i]; t < int(parts.size()); ++t) seen |= parts[t] == q;
@@ -387,14 +402,13 @@ void SphModel::share_parts(const double *u, int n, const std::vector<double> &bo
 {
   if (own_row) own_row->resize(n);
   const int nf = layout_.nfields, slow = axes_[layout_.dim - 1];
-  std::vector<double> row(bounds.size());
-  for (std::size_t q = 0; q < bounds.size(); ++q) row[q] = rows_(bounds[q]);
+  const std::vector<double> row = bound_rows(bounds);
   part.resize(n);
   for (int i = 0; i < n; ++i) {
     double x[3];
     position_of(u + std::size_t(nf) * i, x);
     const double r = rows_(x[slow]);
-    part[i] = int(std::upper_bound(row.begin() + 1, row.end() - 1, r) - row.begin()) - 1;
+    part[i] = first_part_above(row, r);
     if (own_row) (*own_row)[i] = r;
   }
 }
@@ -513,8 +527,7 @@ long SphModel::straddle_cost(int s) const
 // Splits [k0, k1) into nb contiguous ranges of about equal work (block_cost_:
 // the forward candidates and per-particle work, plus each range's
 // straddle_cost at its start, re-estimated twice as the boundaries move);
-// appends the boundaries after k0 and k1
-// to begin (which holds k0).
+// appends the boundaries after k0 and k1 to begin (which holds k0).
 void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const
 {
   const std::vector<long> &cost = block_cost_;
@@ -540,9 +553,10 @@ void SphModel::split_balanced(int k0, int k1, int nb, std::vector<int> &begin) c
 }
 
 // Blocks of the sweep: contiguous ranges of the internal order with about
-// the same number of candidate partners, for the threads, over all the
-// particles (the density sweep) and over the share (set_domain). Also the largest candidate count (forward
-// or backward), for the per-thread buffers, and the particles computed.
+// the same number of candidate partners, for the threads, over the share
+// (all the particles, or the domain's rows: set_domain). Also the largest
+// candidate count (forward or backward), for the per-thread buffers, and
+// the particles computed.
 void SphModel::setup_blocks()
 {
   const int nthreads = omp_get_max_threads();
@@ -565,13 +579,9 @@ void SphModel::setup_blocks()
     cost[k + 1] = cost[k] + cand + 8; // + per-particle work
   }
   max_candidates_ = most;
-  block_begin_.assign(1, 0);
-  split_balanced(0, ntot_, thread_blocks(ntot_), block_begin_);
-  if (!has_domain_) {
-    share_begin_ = block_begin_;
-  } else { // the rows of the share: a contiguous range of the sorted order
+  int s0 = 0, s1 = ntot_; // the share: all, or the rows of the domain's (a contiguous range of the sorted order)
+  if (has_domain_) {
     const std::vector<double> &xs = x_[axes_[layout_.dim - 1]];
-    const double rb = rows_(domain_.share_begin), re = rows_(domain_.share_end);
     auto first_row = [&](double row) {
       int lo = 0, hi = ntot_;
       while (lo < hi) {
@@ -581,10 +591,11 @@ void SphModel::setup_blocks()
       }
       return lo;
     };
-    const int s0 = first_row(rb), s1 = std::max(s0, first_row(re));
-    share_begin_.assign(1, s0);
-    split_balanced(s0, s1, thread_blocks(s1 - s0), share_begin_);
+    s0 = first_row(rows_(domain_.share_begin));
+    s1 = std::max(s0, first_row(rows_(domain_.share_end)));
   }
+  share_begin_.assign(1, s0);
+  split_balanced(s0, s1, thread_blocks(s1 - s0), share_begin_);
   // The share's particles in input order (the whole state: 0, 1, ..., n - 1).
   std::vector<char> &in_share = share_mark_;
   in_share.assign(n_, 0);
@@ -1516,12 +1527,12 @@ SphModel::SweepCost SphModel::measure_sweep(int repeats)
     constexpr Geometry G = decltype(geometry)::value;
     SearchBody<G> search;
     fill_base(search, x_, v_, m_, kern);
-    cost.search = best(cost.search_wall, [&] { cost.pairs = sweep(search, block_begin_); });
+    cost.search = best(cost.search_wall, [&] { cost.pairs = sweep(search, share_begin_); });
     DensityBody<G> dens;
     fill_base(dens, x_, v_, m_, kern);
     std::vector<double> rho(ntot_);
     dens.rho = rho.data();
-    cost.kernel = best(cost.kernel_wall, [&] { sweep(dens, block_begin_); });
+    cost.kernel = best(cost.kernel_wall, [&] { sweep(dens, share_begin_); });
   };
   switch (opt_.geometry) {
   case Geometry::cyl1d: measure(std::integral_constant<Geometry, Geometry::cyl1d>{}); break;

@@ -217,6 +217,7 @@ private:
   void setup_blocks();
   long straddle_cost(int s) const;
   void split_balanced(int k0, int k1, int nb, std::vector<int> &begin) const;
+  std::vector<double> bound_rows(const std::vector<double> &bounds) const; // rows_ of each boundary
   void equation_of_state();
 
   PhysicsOptions opt_;
@@ -250,8 +251,7 @@ private:
   std::vector<double> sig_rr_, sig_zz_, sig_rz_, sig_tt_;
   std::vector<double> acc_;       // per sorted particle: the sums of the sweep
   std::vector<double> rates_, accel_k_, max_mu_k_; // the sweep's results in internal order
-  std::vector<int> block_begin_;  // the sweep's blocks of sorted particles (all of them)
-  std::vector<int> share_begin_;  // the blocks of this process's share
+  std::vector<int> share_begin_;  // the sweep's blocks of sorted particles: this process's share
   bool has_domain_ = false;       // set_domain
   Domain domain_;
   CellGrid::Rows rows_;           // of the domain's frame
