@@ -7,6 +7,7 @@
 //
 //   bench_memory [--n 1000000] [--pph 1] [--vectors 10] [--out FILE]
 #include "bench_common.hpp"
+#include "sweep_probes.hpp"
 
 int main(int argc, char **argv)
 {
@@ -41,7 +42,7 @@ int main(int argc, char **argv)
   rep.line("  of which before the block   %10.0f bytes", rss0 / np);
   rep.line("  state-length buffers        %10.0f bytes", (vectors + 2) * double(b.layout.nfields) * 8.0);
   rep.line("  scene set-up, constants      %10.0f bytes", double(b.layout.nfields) * 8.0 + 8.0 + 2 * 16.0);
-  rep.line("  SphModel buffers            %10.0f bytes", double(model.memory_bytes()) / np);
+  rep.line("  SphModel buffers            %10.0f bytes", double(bench::model_bytes(model)) / np);
   rep.line("rhs CPU time                  %10.3f s (%.0f ns per particle)", best, best / np * 1e9);
   return 0;
 }

@@ -3,11 +3,12 @@
 // the same points, hence the same pairs. Split into the neighbour search
 // (distance tests of the sweep), the kernel (W, and in RZ the Bessel
 // factors q1, b) and the interaction (forces, rates, viscosity), as measured
-// by SphModel::measure_sweep: sweeps doing the search only, search + kernel,
+// by bench::measure_sweep (sweep_probes.hpp): sweeps doing the search only, search + kernel,
 // and everything.
 //
 //   bench_pairs [--n 40000] [--pph 2] [--repeats 5] [--threads 1] [--out FILE]
 #include "bench_common.hpp"
+#include "sweep_probes.hpp"
 
 int main(int argc, char **argv)
 {
@@ -37,7 +38,7 @@ int main(int argc, char **argv)
       model.rhs(b.u.data(), f.data());
       best = std::min(best, bench::cpu() - t0);
     }
-    const csph::SphModel::SweepCost c = model.measure_sweep(repeats);
+    const bench::SweepCost c = bench::measure_sweep(model, repeats);
     const double np = double(c.pairs), ns = 1e9 / np;
     sweep_ns[gi] = c.full * ns;
     rhs_ns[gi] = best * ns;

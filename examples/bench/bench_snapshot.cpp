@@ -12,6 +12,8 @@
 //                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--parts 2] [--out FILE]
 // Without --snapshot: the last one. h and the geometry (rz) come from the file.
 #include "bench_common.hpp"
+#include "sweep_probes.hpp"
+#include "domain/slabs.hpp"
 
 #include <hdf5.h>
 
@@ -108,7 +110,7 @@ int main(int argc, char **argv)
       best = std::min(best, bench::cpu() - c0);
       best_wall = std::min(best_wall, bench::wall() - w0);
     }
-    const csph::SphModel::SweepCost s = model.measure_sweep(repeats);
+    const bench::SweepCost s = bench::measure_sweep(model, repeats);
     const double ns = 1e9 / double(s.pairs);
     rep.line("%-8d %10ld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f  (ns per pair; CPU time, rhs_wall: wall)", t,
              s.pairs, double(s.pairs) / n, s.search * ns, (s.kernel - s.search) * ns, (s.full - s.kernel) * ns,
@@ -123,15 +125,17 @@ int main(int argc, char **argv)
   omp_set_num_threads(1);
   csph::SphModel whole(opt, L, {gas}, c);
   csph::SphModel::Domain frame;
-  whole.point_bounds(u.data(), n, frame.frame.lo, frame.frame.hi);
-  whole.set_domain(frame);
+  csph::Slabs slabs(L, whole.boundaries());
+  slabs.point_bounds(u.data(), n, frame.frame.lo, frame.frame.hi);
+  whole.choose_cell_axes(u.data(), n);
+  slabs.set_frame(frame.frame, whole.cell_axes());
+  whole.set_domain(frame); // the whole as one share of its own frame
   whole.rhs(u.data(), f.data());
-  const int slow = whole.cell_axes()[L.dim - 1];
-  std::vector<double> work(std::size_t(whole.rows()(frame.frame.hi[slow]) + 1), 0.0);
-  whole.add_row_costs(0.0, 1.0, work);
-  const std::vector<double> bounds = csph::slab_bounds(whole.rows(), work, 1.0, std::vector<double>(parts, 1.0 / parts));
+  std::vector<double> work(std::size_t(slabs.rows()(frame.frame.hi[slabs.slow_axis()]) + 1), 0.0);
+  csph::add_row_costs(whole, slabs.rows(), 0.0, 1.0, work);
+  const std::vector<double> bounds = csph::slab_bounds(slabs.rows(), work, 1.0, std::vector<double>(parts, 1.0 / parts));
   std::vector<int> offset, need;
-  whole.halo_parts(u.data(), n, bounds, 0, offset, need);
+  slabs.halo_parts(u.data(), n, bounds, 0, offset, need);
   rep.line("# slabs of %d ranks (1 thread): particles held (share + halo), computed, pairs, rhs CPU time; best of %d", parts, repeats);
   rep.line("%-8s %10s %10s %10s %10s", "slab", "held", "computed", "pairs", "rhs_s");
   double slowest = 0.0, total = 0.0;

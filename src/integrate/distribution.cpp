@@ -17,12 +17,6 @@ namespace {
 
 constexpr std::size_t kMaxBins = 1 << 16; // entries of the work-per-row histogram
 
-// A PETSc error inside the model's callback: thrown through rhs().
-void check(PetscErrorCode ierr)
-{
-  if (ierr) throw std::runtime_error("PETSc error in the halo exchange");
-}
-
 PetscErrorCode make_sf(MPI_Comm comm, PetscInt nroots, const std::vector<PetscSFNode> &roots, PetscSF *sf)
 {
   PetscFunctionBeginUser;
@@ -89,19 +83,20 @@ PetscErrorCode Distribution::setup(MPI_Comm comm, SphModel &model, const std::ve
   if (!model.cell_axes_chosen()) model.choose_cell_axes(state.data(), n);
 
   // Shares of equal particle counts in the frame of the whole state.
-  model.point_bounds(state.data(), n, domain_.frame.lo, domain_.frame.hi);
-  model.set_domain(domain_);
+  slabs_ = Slabs(model.layout(), model.boundaries());
+  slabs_.point_bounds(state.data(), n, domain_.frame.lo, domain_.frame.hi);
+  place_domain();
   bounds_.assign(size_ + 1, std::numeric_limits<double>::infinity()); // for now all in share 0
   bounds_[0] = -bounds_[0];
   std::vector<int> part;
   std::vector<double> row;
-  model.share_parts(state.data(), n, bounds_, part, &row); // the rows of the particles
+  slabs_.share_parts(state.data(), n, bounds_, part, &row); // the rows of the particles
   const auto [per_bin, bins] = row_bins();
   std::vector<double> count(bins, 0.0);
   for (int i = 0; i < n; ++i) count[std::min(bins - 1, std::size_t(row[i] / per_bin))] += 1.0;
   fractions_.assign(size_, 1.0 / size_);
   place_bounds(count, fractions_);
-  model.share_parts(state.data(), n, bounds_, part);
+  slabs_.share_parts(state.data(), n, bounds_, part);
 
   owned_.clear();
   owned_const_ = ParticleConstants();
@@ -121,15 +116,20 @@ PetscErrorCode Distribution::setup(MPI_Comm comm, SphModel &model, const std::ve
 
 std::pair<double, std::size_t> Distribution::row_bins() const
 {
-  const int slow = model_->cell_axes()[model_->layout().dim - 1];
-  const double nrows = std::max(1.0, model_->rows()(domain_.frame.hi[slow]) + 1);
+  const double nrows = std::max(1.0, slabs_.rows()(domain_.frame.hi[slabs_.slow_axis()]) + 1);
   const double per_bin = std::max(1.0, std::ceil(nrows / double(kMaxBins)));
   return {per_bin, std::size_t(std::ceil(nrows / per_bin))};
 }
 
 void Distribution::place_bounds(const std::vector<double> &weight, const std::vector<double> &fractions)
 {
-  bounds_ = slab_bounds(model_->rows(), weight, row_bins().first, fractions);
+  bounds_ = slab_bounds(slabs_.rows(), weight, row_bins().first, fractions);
+}
+
+void Distribution::place_domain()
+{
+  model_->set_domain(domain_);
+  slabs_.set_frame(domain_.frame, model_->cell_axes());
 }
 
 PetscErrorCode Distribution::build_natural()
@@ -150,7 +150,7 @@ PetscErrorCode Distribution::set_frame(const double *u)
   PetscFunctionBeginUser;
   const int dim = model_->layout().dim;
   double lo[3], hi[3];
-  model_->point_bounds(u, owned(), lo, hi);
+  slabs_.point_bounds(u, owned(), lo, hi);
   // Min of lo, -hi and of a flag: -1 where a position is not finite
   // (min/max skip NaN), so that every rank fails alike.
   double buf[7];
@@ -172,7 +172,7 @@ PetscErrorCode Distribution::set_frame(const double *u)
   }
   domain_.share_begin = bounds_[rank_];
   domain_.share_end = bounds_[rank_ + 1];
-  model_->set_domain(domain_);
+  place_domain();
   PetscFunctionReturn(0);
 }
 
@@ -180,7 +180,7 @@ PetscErrorCode Distribution::build_halo(const double *u)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(graph_event_, 0, 0, 0, 0));
-  model_->halo_parts(u, owned(), bounds_, kSkinRows, send_off_, send_);
+  slabs_.halo_parts(u, owned(), bounds_, kSkinRows, send_off_, send_);
   std::vector<int> sendcount(size_, 0), recvcount(size_), sdispl(size_ + 1, 0), rdispl(size_ + 1, 0);
   for (int q : send_) sendcount[q] += 2;
   PetscCallMPI(MPI_Alltoall(sendcount.data(), 1, MPI_INT, recvcount.data(), 1, MPI_INT, comm_));
@@ -249,19 +249,24 @@ PetscErrorCode Distribution::build_return()
   PetscFunctionReturn(0);
 }
 
-// Summation density: the share's densities go to their owners, and from
-// there to every rank that holds the particle.
-void Distribution::complete(double *rho)
+// Summation density, between the density and the EOS passes: the share's
+// densities go to their owners, and from there to every rank that holds
+// the particle.
+PetscErrorCode Distribution::exchange_densities()
 {
-  check(build_return());
+  PetscFunctionBeginUser;
+  PetscCall(build_return());
+  model_->share_densities(rho_given_);
   const std::vector<int> &comp = return_computed_;
   record_out_.resize(comp.size());
-  for (std::size_t t = 0; t < comp.size(); ++t) record_out_[t] = rho[comp[t]];
+  for (std::size_t t = 0; t < comp.size(); ++t) record_out_[t] = rho_given_[comp[t]];
   rho_owned_.resize(owned());
-  check(PetscSFReduceBegin(return_sf_, MPIU_SCALAR, record_out_.data(), rho_owned_.data(), MPI_REPLACE));
-  check(PetscSFReduceEnd(return_sf_, MPIU_SCALAR, record_out_.data(), rho_owned_.data(), MPI_REPLACE));
-  check(PetscSFBcastBegin(halo_sf_, MPIU_SCALAR, rho_owned_.data(), rho, MPI_REPLACE));
-  check(PetscSFBcastEnd(halo_sf_, MPIU_SCALAR, rho_owned_.data(), rho, MPI_REPLACE));
+  PetscCall(PetscSFReduceBegin(return_sf_, MPIU_SCALAR, record_out_.data(), rho_owned_.data(), MPI_REPLACE));
+  PetscCall(PetscSFReduceEnd(return_sf_, MPIU_SCALAR, record_out_.data(), rho_owned_.data(), MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(halo_sf_, MPIU_SCALAR, rho_owned_.data(), rho_given_.data(), MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(halo_sf_, MPIU_SCALAR, rho_owned_.data(), rho_given_.data(), MPI_REPLACE));
+  model_->complete_density(rho_given_.data());
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode Distribution::evaluate(const double *u, double *f)
@@ -271,7 +276,6 @@ PetscErrorCode Distribution::evaluate(const double *u, double *f)
     if (!halo_valid_) {
       model_->set_constants(owned_const_);
       model_->clear_domain();
-      model_->set_density_completion(nullptr);
       local_ = owned_;
       halo_valid_ = true;
     }
@@ -289,7 +293,7 @@ PetscErrorCode Distribution::evaluate(const double *u, double *f)
   PetscCall(set_frame(u));
   int rebuild = !halo_valid_;
   if (!rebuild) { // is every particle sent wherever it is needed now?
-    model_->halo_parts(u, owned(), bounds_, 0, need_off_, need_);
+    slabs_.halo_parts(u, owned(), bounds_, 0, need_off_, need_);
     for (int i = 0; i < owned() && !rebuild; ++i)
       rebuild = !std::includes(send_.begin() + send_off_[i], send_.begin() + send_off_[i + 1],
                                need_.begin() + need_off_[i], need_.begin() + need_off_[i + 1]);
@@ -300,8 +304,17 @@ PetscErrorCode Distribution::evaluate(const double *u, double *f)
   PetscCall(PetscSFBcastEnd(halo_sf_, particle_type_, u, local_u_.data(), MPI_REPLACE));
   PetscCall(PetscLogEventEnd(halo_event_, 0, 0, 0, 0));
 
-  model_->set_density_completion(model_->layout().continuity_density ? nullptr : this);
-  model_->rhs(local_u_.data(), local_f_.data());
+  // The model's passes, with the densities exchanged between them.
+  model_->bin(local_u_.data());
+  if (!model_->layout().continuity_density) {
+    model_->sum_density();
+    PetscCall(PetscLogEventBegin(halo_event_, 0, 0, 0, 0));
+    PetscCall(exchange_densities());
+    PetscCall(PetscLogEventEnd(halo_event_, 0, 0, 0, 0));
+  }
+  model_->equation_of_state();
+  model_->forces(local_f_.data());
+  model_->limit_steps(local_u_.data());
   sweep_seconds_ += model_->sweep_seconds();
 
   PetscCall(PetscLogEventBegin(rates_event_, 0, 0, 0, 0));
@@ -368,7 +381,7 @@ PetscErrorCode Distribution::migration_due(const double *u, bool *due)
   *due = false;
   if (size_ == 1) PetscFunctionReturn(0);
   std::vector<int> part;
-  model_->share_parts(u, owned(), bounds_, part);
+  slabs_.share_parts(u, owned(), bounds_, part);
   double counts[2] = {0.0, 0.0}; // outside their owner's share; the balance check's verdict
   for (int i = 0; i < owned(); ++i) counts[0] += part[i] != rank_;
   if (++steps_since_check_ >= kBalanceSteps) {
@@ -410,14 +423,14 @@ PetscErrorCode Distribution::migrate(const double *u)
   // The work per row of the last evaluation, over all ranks.
   const auto [per_bin, bins] = row_bins();
   std::vector<double> work(bins, 0.0);
-  model_->add_row_costs(0.0, per_bin, work);
+  add_row_costs(*model_, slabs_.rows(), 0.0, per_bin, work);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, work.data(), (int)work.size(), MPI_DOUBLE, MPI_SUM, comm_));
   place_bounds(work, fractions_);
 
   // Every owned particle to the owner of its share: state index, mass,
   // material, id, state.
   std::vector<int> part;
-  model_->share_parts(u, owned(), bounds_, part);
+  slabs_.share_parts(u, owned(), bounds_, part);
   const int rec = nf_ + 4;
   std::vector<int> sendcount(size_, 0), recvcount(size_), sdispl(size_ + 1, 0), rdispl(size_ + 1, 0);
   for (int q : part) sendcount[q] += rec;

@@ -11,9 +11,12 @@
 //      (+ a skin of rows) around it, needs is sent there by a PetscSF
 //      broadcast from its owner (ghost exchange); the graph is rebuilt,
 //      collectively, only when a particle is needed where it is not sent;
-//   3. the model computes the rates of its share's particles (the sums in
-//      the whole's order: bitwise the one-rank rates), and a second PetscSF
-//      returns them, with rho, p and c, to the owners (MPI_REPLACE);
+//   3. the model's passes compute the rates of its share's particles (the
+//      sums in the whole's order: bitwise the one-rank rates); with
+//      summation density the share's densities go to their owners and from
+//      there to every rank holding the particle between the density and the
+//      EOS passes; a second PetscSF returns the rates, with rho, p and c, to
+//      the owners (MPI_REPLACE);
 //   4. the step limits combine with MPI_MINLOC (lowest state index on ties).
 // Between steps, when particles have left their owner's share or the ranks'
 // sweeps take unequal times, the shares are re-placed (equal estimated work,
@@ -32,6 +35,7 @@
 #include <petscsf.h>
 
 #include "app/partition.hpp"
+#include "domain/slabs.hpp"
 #include "physics/sph_model.hpp"
 
 namespace csph {
@@ -43,7 +47,7 @@ struct RankedMin {
   int index, id;
 };
 
-class Distribution : private SphModel::DensityCompletion {
+class Distribution {
 public:
   Distribution() = default;
   ~Distribution();
@@ -114,8 +118,9 @@ public:
   static constexpr int kBalanceSteps = 20; // steps between balance checks
 
 private:
-  void complete(double *rho) override; // SphModel::DensityCompletion
+  PetscErrorCode exchange_densities(); // between the density and EOS passes
   PetscErrorCode set_frame(const double *u);
+  void place_domain(); // domain_ to the model and the slabs
   PetscErrorCode build_halo(const double *u);
   PetscErrorCode build_return();
   PetscErrorCode build_natural();
@@ -131,6 +136,7 @@ private:
   ParticleConstants natural_const_;     // of this rank's natural block (fixed)
   std::vector<double> bounds_;          // size + 1 slow-axis coordinates, -inf .. +inf
   SphModel::Domain domain_;
+  Slabs slabs_;                         // the slab geometry of domain_'s frame
 
   std::vector<int> owned_;              // state indices of the owned particles
   ParticleConstants owned_const_;
@@ -149,7 +155,7 @@ private:
   PetscSF return_sf_ = nullptr;
   std::vector<int> return_computed_;
   bool return_valid_ = false;
-  std::vector<double> record_out_, record_in_, rho_owned_;
+  std::vector<double> record_out_, record_in_, rho_owned_, rho_given_;
   std::vector<double> derived_;
   RankedMin limits_[3];
 

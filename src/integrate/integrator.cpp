@@ -100,6 +100,7 @@ PetscEventProfiler::PetscEventProfiler()
   PetscLogEventRegister("PairKernel", id, &events_[int(Phase::pair_kernel)]);
   PetscLogEventRegister("EOSStrength", id, &events_[int(Phase::eos)]);
   PetscLogEventRegister("ForcesRates", id, &events_[int(Phase::forces)]);
+  PetscLogEventRegister("StepLimits", id, &events_[int(Phase::step_limits)]);
 }
 
 Integrator::~Integrator()

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "app/errors.hpp"
-#include "neighbours/pair_list.hpp"
+#include "neighbours/cell_grid.hpp"
 
 namespace csph {
 

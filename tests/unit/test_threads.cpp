@@ -18,7 +18,8 @@
 #include <omp.h>
 
 #include "kernel/ring_bessel.hpp"
-#include "neighbours/pair_list.hpp"
+#include "domain/slabs.hpp"
+#include "neighbours/cell_grid.hpp"
 #include "physics/sph_model.hpp"
 #include "scene/scene.hpp"
 #include "test_support.hpp"
@@ -180,18 +181,27 @@ TEST_CASE("rhs() is bitwise identical on 1, 2 and 3 threads", "[threads]")
 }
 
 namespace {
-// What a rank's owner supplies with summation density: the densities of
-// its halo particles, as the ranks whose shares hold them computed them.
-struct GivenDensities : SphModel::DensityCompletion {
-  const std::vector<double> *whole = nullptr; // the whole-state densities
-  const std::vector<int> *index = nullptr;    // state index of each particle given
-  std::vector<char> computed;                 // per particle given: in the share
-  void complete(double *rho) override
-  {
-    for (std::size_t k = 0; k < index->size(); ++k)
-      if (!computed[k]) rho[k] = (*whole)[(*index)[k]];
+// A rank's evaluation: the model's passes, with the densities of the halo
+// particles supplied between them (with summation density) as the ranks
+// whose shares hold them computed them -- what the distribution's exchange does.
+void evaluate_part(SphModel &model, const double *u, double *f, const std::vector<double> &whole_rho,
+                   const std::vector<int> &index)
+{
+  model.bin(u);
+  if (!model.layout().continuity_density) {
+    model.sum_density();
+    std::vector<double> rho;
+    model.share_densities(rho);
+    std::vector<char> mine(index.size(), 0);
+    for (int k : model.computed()) mine[k] = 1;
+    for (std::size_t k = 0; k < index.size(); ++k)
+      if (!mine[k]) rho[k] = whole_rho[index[k]];
+    model.complete_density(rho.data());
   }
-};
+  model.equation_of_state();
+  model.forces(f);
+  model.limit_steps(u);
+}
 } // namespace
 
 TEST_CASE("a share and its halo give the whole-state rates bit for bit: 2, 3 and 5 slabs, even or not",
@@ -221,9 +231,10 @@ TEST_CASE("a share and its halo give the whole-state rates bit for bit: 2, 3 and
     const Result one = evaluate(s, 1);
     REQUIRE(same_bits(f_whole, one.f));
     SphModel::Domain frame;
-    whole.point_bounds(s.u.data(), n, frame.frame.lo, frame.frame.hi);
-    whole.set_domain(frame);
-    const int slow = whole.cell_axes()[dim - 1];
+    Slabs slabs(s.layout, whole.boundaries());
+    slabs.point_bounds(s.u.data(), n, frame.frame.lo, frame.frame.hi);
+    slabs.set_frame(frame.frame, whole.cell_axes());
+    const int slow = slabs.slow_axis();
     std::vector<double> x_slow(n);
     for (int i = 0; i < n; ++i) {
       x_slow[i] = s.u[size_t(nf) * i + s.layout.pos + slow];
@@ -243,7 +254,7 @@ TEST_CASE("a share and its halo give the whole-state rates bit for bit: 2, 3 and
         bounds[q] = x_slow[size_t(at * n)];
       }
       std::vector<int> offset, need;
-      whole.halo_parts(s.u.data(), n, bounds, 0, offset, need);
+      slabs.halo_parts(s.u.data(), n, bounds, 0, offset, need);
       std::vector<int> times_computed(n, 0);
       std::vector<double> f(s.u.size(), std::nan(""));
       StepLimits L;
@@ -269,24 +280,8 @@ TEST_CASE("a share and its halo give the whole-state rates bit for bit: 2, 3 and
         d.share_begin = bounds[part];
         d.share_end = bounds[part + 1];
         model.set_domain(d);
-        GivenDensities given;
-        given.whole = &one.rho;
-        given.index = &index;
-        struct Marker : SphModel::DensityCompletion { // the share is known once rhs() has binned
-          GivenDensities *g;
-          const SphModel *m;
-          void complete(double *rho) override
-          {
-            g->computed.assign(g->index->size(), 0);
-            for (int k : m->computed()) g->computed[k] = 1;
-            g->complete(rho);
-          }
-        } marker;
-        marker.g = &given;
-        marker.m = &model;
-        model.set_density_completion(&marker);
         std::vector<double> g(u.size(), std::nan(""));
-        model.rhs(u.data(), g.data());
+        evaluate_part(model, u.data(), g.data(), one.rho, index);
         for (int k : model.computed()) {
           const int i = index[k];
           ++times_computed[i];

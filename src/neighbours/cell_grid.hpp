@@ -15,7 +15,7 @@
 // stencil) are a few contiguous index ranges: the rest of its own cell and
 // the next m cells of the row, then whole rows above it (1D: one range, 2D:
 // 1 + m, 3D: 1 + 2m(m+1)). The "backward" ranges are their mirror image.
-// SphModel sweeps over the forward ranges to find every pair once.
+// PairSweep (pair_sweep.hpp) walks the forward ranges to find every pair once.
 //
 // NeighbourSearch::build keeps the original interface (an explicit half pair
 // list in compressed-row form, pairs under their lower input index with the

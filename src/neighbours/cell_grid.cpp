@@ -1,4 +1,4 @@
-#include "neighbours/pair_list.hpp"
+#include "neighbours/cell_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

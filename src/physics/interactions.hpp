@@ -1,0 +1,463 @@
+// The interactions the pair sweep runs (neighbours/pair_sweep.hpp): summation
+// density, a gas, a solid. Each is a "body": it loads the two particles of a
+// pair from the arrays it is handed (internal order), calls the pair terms
+// (physics/pair_terms.hpp) and accumulates the sums of each side in the
+// sweep's fixed order. The equations are in pair_terms.hpp; here only how
+// they are summed.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "kernel/pair_kernel.hpp"
+#include "neighbours/pair_sweep.hpp"
+#include "physics/geometry.hpp"
+#include "physics/layout.hpp"
+#include "physics/material.hpp"
+#include "physics/pair_terms.hpp"
+#include "physics/strength.hpp"
+
+namespace csph {
+
+// Particle data common to the bodies (internal order).
+template <class Geo> struct BodyBase {
+  static constexpr int kDim = Geo::dim;
+  static constexpr bool kRing = Geo::ring;
+  const double *x[3] = {nullptr, nullptr, nullptr};
+  const double *v[3] = {nullptr, nullptr, nullptr};
+  const double *m = nullptr;
+  kernel::PairKernel kern{};
+  inline void kernel(double q2, int i, int j, double &W, double &q1, double &b) const
+  {
+    kern.template operator()<kRing>(q2, i, j, x[0], W, q1, b);
+  }
+  // The kernels of k's partners js into the scratch buffers.
+  inline void kernels(int k, const int *js, const double *q2s, int n, SweepScratch &s) const
+  {
+    kern.template batch<kRing>(n, q2s, k, x[0], js, s.w.data(), s.q1.data(), s.b.data(), s.xi.data(), s.i0e.data());
+  }
+};
+
+// Summation density, eq. (12): rho_i = sum_j m_j W_c(ij), the self term included.
+template <class Geo> struct DensityBody : BodyBase<Geo> {
+  using B = BodyBase<Geo>;
+  static constexpr int kStride = 1;
+  double *rho = nullptr;
+  inline void init(int k, double *a) const
+  {
+    double W, q1, b;
+    B::kernel(0.0, k, k, W, q1, b);
+    a[0] = B::m[k] * W;
+  }
+  inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
+  {
+    B::kernels(k, fs, q2s, n, s); // xi = 2 r_k r_f / h^2: the same bits as 2 r_f r_k / h^2
+    const double *W = s.w.data();
+    double sum = a[0];
+    for (int t = 0; t < n; ++t) sum += B::m[fs[t]] * W[t];
+    a[0] = sum;
+  }
+  inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
+  {
+    B::kernels(k, js, q2s, n, s);
+    const double *W = s.w.data();
+    const double *m = B::m;
+    const double mk = m[k];
+    double sum = acc[k];
+    for (int t = 0; t < split; ++t) {
+      sum += m[js[t]] * W[t];
+      acc[js[t]] += mk * W[t];
+    }
+    for (int t = split; t < n; ++t) sum += m[js[t]] * W[t];
+    acc[k] = sum;
+  }
+  inline void finish(int k, const double *a) const { rho[k] = a[0]; }
+};
+
+// Where the finished rates go: rows of nfields in internal order (each
+// block of the sweep writes its own contiguous rows; the force pass puts
+// them in state order afterwards).
+struct RateRows {
+  double *f = nullptr;
+  const StateLayout *layout = nullptr;
+  const signed char *sign = nullptr, *ghost = nullptr;
+  double *max_mu = nullptr, *accel = nullptr;
+
+  // The rates common to every body for sorted particle k: dx/dt = v and
+  // dv/dt = a (back in the state's frame: odd in r), |a| and max |mu|.
+  // Returns where k's rates go, nullptr for a ghost.
+  template <int D> double *motion(int k, const double *const *v, const double *a, double max_abs_mu) const
+  {
+    if (ghost[k]) return nullptr;
+    const StateLayout &L = *layout;
+    double *fi = f + std::size_t(L.nfields) * k;
+    double a2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      fi[L.pos + d] = v[d][k];
+      fi[L.vel + d] = a[d];
+      a2 += a[d] * a[d];
+    }
+    fi[L.pos] *= sign[k];
+    fi[L.vel] *= sign[k];
+    accel[k] = std::sqrt(a2);
+    max_mu[k] = max_abs_mu;
+    return fi;
+  }
+};
+
+// A gas (no deviatoric stress): sums a[0..dim) acceleration, a[3] = sum m_j W
+// (U_i.d_i + U_j.d_j), a[4] viscous heating, a[5] heat flux, a[6] max |mu|.
+// The pair terms are computed from copies of both particles' data, for one
+// pair (V = double) or two (V = v2d, partners t and t+1 of a particle): the
+// same operations lane by lane. A particle's own sums over its forward
+// partners accumulate in two lanes (even and odd partners) added at the
+// end: a fixed order, whatever the blocking.
+template <class Geo, bool Heat> struct GasBody : BodyBase<Geo> {
+  using B = BodyBase<Geo>;
+  using v2d = pair::v2d;
+  static constexpr int D = B::kDim;
+  static constexpr bool kRing = B::kRing;
+  static constexpr int kStride = 8;
+  static constexpr int kD = 3, kVisc = 4, kHeat = 5, kMu = 6;
+  const double *c = nullptr, *rho = nullptr, *e = nullptr, *sig = nullptr;
+  pair::Coefficients k_{};
+  RateRows out{};
+
+  template <class V> struct P { // one particle (or two)
+    V x[D], v[D], m, c, rho, sig, e;
+  };
+  // What a pair adds to one side's sums: += acc[d], dsum; -= visc, heat; max= negmu.
+  template <class V> struct Terms {
+    V acc[D], dsum, visc, heat, negmu;
+  };
+  inline P<double> load(int i) const
+  {
+    P<double> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = B::x[d][i];
+      q.v[d] = B::v[d][i];
+    }
+    q.m = B::m[i];
+    q.c = c[i];
+    q.rho = rho[i];
+    q.sig = sig[i];
+    q.e = Heat ? e[i] : 0.0;
+    return q;
+  }
+  inline P<v2d> load2(int i, int j) const
+  {
+    P<v2d> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{B::x[d][i], B::x[d][j]};
+      q.v[d] = v2d{B::v[d][i], B::v[d][j]};
+    }
+    q.m = v2d{B::m[i], B::m[j]};
+    q.c = v2d{c[i], c[j]};
+    q.rho = v2d{rho[i], rho[j]};
+    q.sig = v2d{sig[i], sig[j]};
+    q.e = Heat ? v2d{e[i], e[j]} : v2d{};
+    return q;
+  }
+  static inline P<v2d> splat(const P<double> &a)
+  {
+    P<v2d> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{a.x[d], a.x[d]};
+      q.v[d] = v2d{a.v[d], a.v[d]};
+    }
+    q.m = v2d{a.m, a.m};
+    q.c = v2d{a.c, a.c};
+    q.rho = v2d{a.rho, a.rho};
+    q.sig = v2d{a.sig, a.sig};
+    q.e = v2d{a.e, a.e};
+    return q;
+  }
+
+  // One particle's side of a pair with partner Q: d^r = dA (d_i^r or d_j^r),
+  // the other coordinates' differences dx (own minus partner's), de likewise.
+  template <class V>
+  static inline __attribute__((always_inline)) void side(const P<V> &Q, V W, V Udd, V PU, V mu, V sij, V dA,
+                                                         const V *dx, V hq, V de, const pair::Coefficients &K,
+                                                         Terms<V> &t)
+  {
+    const V mW = Q.m * W;
+    t.dsum = mW * Udd;
+    t.visc = mW * PU;
+    t.negmu = -mu;
+    const V cf = pair::gas_momentum_factor(mW, sij, K); // eqs. (24)-(25)
+    t.acc[0] = cf * dA;
+    for (int d = 1; d < D; ++d) t.acc[d] = cf * dx[d];
+    t.heat = Heat ? pair::heat_conduction(Q.m, hq, de) : V{}; // eq. (40)
+  }
+  // Pair (i, j), i the first: the terms of i's side (ti) and of j's side (tj).
+  template <class V, bool SideI, bool SideJ>
+  static inline __attribute__((always_inline)) void terms(const P<V> &I, const P<V> &J, V q2, V W, V q1,
+                                                          const pair::Coefficients &K, Terms<V> &ti, Terms<V> &tj)
+  {
+    const pair::PairGeometry<V, D> g = pair::pair_geometry<kRing, D>(I.x, J.x, I.v, J.v, q2, q1);
+    const pair::Viscosity<V> q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
+    const V PU = pair::viscous_heating(q.Pi, g.Udd, K);
+    const V sij = I.sig + J.sig + q.Pi;
+    V hq{}, de{};
+    if constexpr (Heat) {
+      hq = pair::heat_flux_factor(W, q, K);
+      de = I.e - J.e;
+    }
+    if constexpr (SideI) side(J, W, g.Udd, PU, q.mu, sij, g.di0, g.dx, hq, de, K, ti);
+    if constexpr (SideJ) {
+      V mdx[D]; // x_j - x_i
+      for (int d = 0; d < D; ++d) mdx[d] = -g.dx[d];
+      side(I, W, g.Udd, PU, q.mu, sij, g.dj0, mdx, hq, -de, K, tj);
+    }
+  }
+  // Adds one side's terms (lane l of V) to sums a; with_acc: the acceleration too.
+  template <class V> static inline void add(double *__restrict a, const Terms<V> &t, int l, bool with_acc)
+  {
+    auto lane = [l](const V &v) -> double {
+      if constexpr (std::is_same<V, double>::value) {
+        (void)l;
+        return v;
+      } else {
+        return v[l];
+      }
+    };
+    a[kD] += lane(t.dsum);
+    a[kVisc] -= lane(t.visc);
+    a[kMu] = std::max(a[kMu], lane(t.negmu));
+    if (with_acc)
+      for (int d = 0; d < D; ++d) a[d] += lane(t.acc[d]);
+    if constexpr (Heat) a[kHeat] -= lane(t.heat);
+  }
+  // The same into two-lane sums.
+  static inline void add2(v2d *a, const Terms<v2d> &t)
+  {
+    a[kD] += t.dsum;
+    a[kVisc] -= t.visc;
+    a[kMu] = pair::vmax(a[kMu], t.negmu);
+    for (int d = 0; d < D; ++d) a[d] += t.acc[d];
+    if constexpr (Heat) a[kHeat] -= t.heat;
+  }
+
+  // The self term (j = i) of a ring: the hoop self-force of eqs. (24)-(25).
+  inline void init(int k, double *a) const
+  {
+    for (int q = 0; q < kStride; ++q) a[q] = 0.0;
+    if constexpr (kRing) {
+      double W, q1, b;
+      B::kernel(0.0, k, k, W, q1, b);
+      const P<double> I = load(k);
+      Terms<double> ti, tj;
+      terms<double, true, false>(I, I, 0.0, W, q1, k_, ti, tj);
+      add(a, ti, 0, k_.hoop);
+    }
+  }
+  // k's side of pairs (f, k): the same operations as in f's sweep, so the same bits.
+  inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
+  {
+    B::kernels(k, fs, q2s, n, s);
+    const double *__restrict W = s.w.data();
+    const double *__restrict Q = s.q1.data();
+    const pair::Coefficients K = k_;
+    const P<double> J = load(k);
+    double ak[kStride];
+    for (int q = 0; q < kStride; ++q) ak[q] = a[q];
+    for (int t = 0; t < n; ++t) {
+      const P<double> I = load(fs[t]);
+      Terms<double> ti, tj;
+      terms<double, false, true>(I, J, q2s[t], W[t], Q[t], K, ti, tj);
+      add(ak, tj, 0, true);
+    }
+    for (int q = 0; q < kStride; ++q) a[q] = ak[q];
+  }
+  inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
+  {
+    B::kernels(k, js, q2s, n, s);
+    const double *__restrict W = s.w.data();
+    const double *__restrict Q = s.q1.data();
+    const pair::Coefficients K = k_;
+    const P<double> I1 = load(k);
+    const P<v2d> I = splat(I1);
+    double *ak = acc + std::size_t(kStride) * k;
+    v2d a2[kStride];
+    for (int q = 0; q < kStride; ++q) a2[q] = v2d{ak[q], q == kMu ? ak[q] : 0.0};
+    int t = 0;
+    for (; t + 1 < n; t += 2) {
+      const int j0 = js[t], j1 = js[t + 1];
+      const P<v2d> J = load2(j0, j1);
+      Terms<v2d> ti, tj;
+      terms<v2d, true, true>(I, J, v2d{q2s[t], q2s[t + 1]}, v2d{W[t], W[t + 1]}, v2d{Q[t], Q[t + 1]}, K, ti, tj);
+      add2(a2, ti);
+      if (t < split) add(acc + std::size_t(kStride) * j0, tj, 0, true);
+      if (t + 1 < split) add(acc + std::size_t(kStride) * j1, tj, 1, true);
+    }
+    double tail[kStride];
+    for (int q = 0; q < kStride; ++q) tail[q] = a2[q][0];
+    if (t < n) {
+      const int j = js[t];
+      const P<double> J = load(j);
+      Terms<double> ti, tj;
+      terms<double, true, true>(I1, J, q2s[t], W[t], Q[t], K, ti, tj);
+      add(tail, ti, 0, true);
+      if (t < split) add(acc + std::size_t(kStride) * j, tj, 0, true);
+    }
+    for (int q = 0; q < kStride; ++q) ak[q] = q == kMu ? std::max(tail[q], a2[q][1]) : tail[q] + a2[q][1];
+  }
+  inline void finish(int k, const double *a) const
+  {
+    double *fi = out.template motion<D>(k, B::v, a, a[kMu]);
+    if (!fi) return;
+    const StateLayout &L = *out.layout;
+    const double Dsum = k_.two_h2 * a[kD]; // the velocity divergence (eq. 32)
+    if (L.rho >= 0) fi[L.rho] = -Dsum;     // continuity
+    fi[L.e] = pair::gas_energy_rate(sig[k], Dsum, a[kVisc], a[kHeat]); // eq. (32)
+  }
+};
+
+// A solid (RZ with deviatoric stress): sums a[0..2) acceleration, a[2..6)
+// D_rr, D_zz, D_tt, D_rz (weight m_j), a[6..11) E_rr, E_zz, E_tt, E_rz, spin
+// (weight m_j / rho_j), a[11] viscous heating, a[12] heat flux, a[13] max |mu|.
+template <bool Heat> struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
+  using B = BodyBase<GeometryPolicy<Geometry::rz>>;
+  static constexpr int kStride = 16;
+  static constexpr int kDrr = 2, kDzz = 3, kDtt = 4, kDrz = 5, kErr = 6, kEzz = 7, kEtt = 8, kErz = 9, kOm = 10,
+                       kVisc = 11, kHeat = 12, kMu = 13;
+  const double *c = nullptr, *rho = nullptr, *e = nullptr, *vol = nullptr;
+  const double *srr = nullptr, *szz = nullptr, *srz = nullptr, *stt = nullptr; // sigma / rho^2
+  const double *s_rr = nullptr, *s_zz = nullptr, *s_rz = nullptr;             // deviator
+  const int *mat = nullptr;
+  const std::vector<Material> *materials = nullptr;
+  pair::Coefficients k_{};
+  RateRows out{};
+
+  struct P {
+    double x[2], v[2], m, c, rho, vol, e;
+    pair::Stress s;
+  };
+  inline P load(int i) const
+  {
+    return P{{x[0][i], x[1][i]}, {v[0][i], v[1][i]}, m[i], c[i], rho[i], vol[i], Heat ? e[i] : 0.0,
+             pair::Stress{x[0][i], srr[i], szz[i], srz[i], stt[i]}};
+  }
+
+  // One particle's side of a pair: particle A's sums a from partner Q, with
+  // d_A^r = dA, d_Q^r = dQ, dz = z_A - z_Q, dvz = v_A^z - v_Q^z, de = e_A - e_Q
+  // (the pair is symmetric under A <-> Q with dz, dvz, de changing sign, so
+  // the two sides are this one function).
+  static inline __attribute__((always_inline)) void side(const P &A, const P &Q, double dA, double dQ, double dz,
+                                                         double dvz, double de, double W, double b, double R1,
+                                                         double B_zz, double PU, double Pi, double mu, double hq,
+                                                         bool force, const pair::Coefficients &K,
+                                                         double *__restrict a)
+  {
+    const double mW = Q.m * W, VW = W * Q.vol;
+    const pair::Brackets Bk = pair::velocity_brackets(A.v[0], Q.x[0], Q.v[0], dA, dQ, dz, dvz, b, R1);
+    a[kDrr] += mW * Bk.rr;
+    a[kDzz] += mW * B_zz;
+    a[kDtt] += mW * Bk.tt;
+    a[kDrz] += mW * Bk.rz;
+    a[kErr] += VW * Bk.rr;
+    a[kEzz] += VW * B_zz;
+    a[kEtt] += VW * Bk.tt;
+    a[kErz] += VW * Bk.rz;
+    a[kOm] += VW * Bk.w;
+    a[kVisc] -= mW * PU;
+    a[kMu] = std::max(a[kMu], -mu);
+    if constexpr (Heat) a[kHeat] -= pair::heat_conduction(Q.m, hq, de); // eq. (40)
+    if (force) pair::solid_momentum(A.s, Q.s, mW, dA, dQ, dz, b, R1, Pi, K, a[0], a[1]); // eqs. (24)-(25)
+  }
+
+  template <bool AddI, bool AddJ, bool Self>
+  static inline __attribute__((always_inline)) void interact(const P &I, const P &J, double q2, double W, double q1,
+                                                             double b, const pair::Coefficients &K,
+                                                             double *__restrict ai, double *__restrict aj)
+  {
+    const pair::PairGeometry<double, 2> g = pair::pair_geometry<true, 2>(I.x, J.x, I.v, J.v, q2, q1);
+    const pair::Viscosity<double> q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
+    const double PU = pair::viscous_heating(q.Pi, g.Udd, K);
+    const double R1 = 1.0 - q1;
+    const double dz = g.dx[1], dvz = I.v[1] - J.v[1];
+    const double B_zz = dvz * dz; // eqs. (32), (34)
+    double hq = 0.0, de = 0.0;
+    if constexpr (Heat) {
+      hq = pair::heat_flux_factor(W, q, K);
+      de = I.e - J.e;
+    }
+    if constexpr (AddI) side(I, J, g.di0, g.dj0, dz, dvz, de, W, b, R1, B_zz, PU, q.Pi, q.mu, hq, !Self || K.hoop, K, ai);
+    if constexpr (AddJ) side(J, I, g.dj0, g.di0, -dz, -dvz, -de, W, b, R1, B_zz, PU, q.Pi, q.mu, hq, true, K, aj);
+  }
+
+  // The self term (j = i): the hoop self-force and the ring's own strain rates.
+  inline void init(int k, double *a) const
+  {
+    for (int q = 0; q < kStride; ++q) a[q] = 0.0;
+    double W, q1, b;
+    kernel(0.0, k, k, W, q1, b);
+    const P I = load(k);
+    interact<true, false, true>(I, I, 0.0, W, q1, b, k_, a, nullptr);
+  }
+  inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
+  {
+    kernels(k, fs, q2s, n, s);
+    const double *__restrict W = s.w.data();
+    const double *__restrict Q = s.q1.data();
+    const double *__restrict Bf = s.b.data();
+    const pair::Coefficients K = k_;
+    const P J = load(k);
+    double ak[kStride];
+    for (int q = 0; q < kStride; ++q) ak[q] = a[q];
+    for (int t = 0; t < n; ++t) {
+      const P I = load(fs[t]);
+      interact<false, true, false>(I, J, q2s[t], W[t], Q[t], Bf[t], K, nullptr, ak);
+    }
+    for (int q = 0; q < kStride; ++q) a[q] = ak[q];
+  }
+  inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
+  {
+    kernels(k, js, q2s, n, s);
+    const double *__restrict W = s.w.data();
+    const double *__restrict Q = s.q1.data();
+    const double *__restrict Bf = s.b.data();
+    const pair::Coefficients K = k_;
+    const P I = load(k);
+    double ak[kStride];
+    for (int q = 0; q < kStride; ++q) ak[q] = acc[std::size_t(kStride) * k + q];
+    for (int t = 0; t < split; ++t) {
+      const int j = js[t];
+      const P J = load(j);
+      interact<true, true, false>(I, J, q2s[t], W[t], Q[t], Bf[t], K, ak, acc + std::size_t(kStride) * j);
+    }
+    for (int t = split; t < n; ++t) {
+      const P J = load(js[t]);
+      interact<true, false, false>(I, J, q2s[t], W[t], Q[t], Bf[t], K, ak, nullptr);
+    }
+    for (int q = 0; q < kStride; ++q) acc[std::size_t(kStride) * k + q] = ak[q];
+  }
+  inline void finish(int k, const double *a) const
+  {
+    double *fi = out.motion<2>(k, v, a, a[kMu]);
+    if (!fi) return;
+    const StateLayout &L = *out.layout;
+    const double sign = out.sign[k];
+    const double two_h2 = k_.two_h2, one_h2 = k_.one_h2;
+    const double D_rr = two_h2 * a[kDrr], D_zz = two_h2 * a[kDzz], D_tt = two_h2 * a[kDtt], D_rz = one_h2 * a[kDrz];
+    if (L.rho >= 0) fi[L.rho] = -(D_rr + D_zz + D_tt); // continuity
+    const pair::Stress s{x[0][k], srr[k], szz[k], srz[k], stt[k]};
+    fi[L.e] = pair::solid_energy_rate(s, D_rr, D_zz, D_tt, D_rz, a[kVisc], a[kHeat]); // eq. (32)
+    const Material &mt = (*materials)[mat[k]];
+    if (mt.has_strength()) { // eqs. (33)-(36) and the Jaumann rate
+      const physics::StrainRate eps{two_h2 * a[kErr], two_h2 * a[kEzz], two_h2 * a[kEtt], one_h2 * a[kErz]};
+      const physics::Deviator S{s_rr[k], s_zz[k], s_rz[k]};
+      const physics::StressRate sr = physics::deviatoric_rate(S, eps, one_h2 * a[kOm], mt.shear_modulus, mt.yield);
+      fi[L.s_rr] = sr.dS.rr;
+      fi[L.s_zz] = sr.dS.zz;
+      fi[L.s_rz] = sign * sr.dS.rz;
+      fi[L.eps_p] = sr.deps_p;
+    } else {
+      fi[L.s_rr] = fi[L.s_zz] = fi[L.s_rz] = fi[L.eps_p] = 0.0;
+    }
+  }
+};
+
+} // namespace csph

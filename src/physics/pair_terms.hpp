@@ -1,0 +1,170 @@
+// The pair terms of Petschek & Libersky (1993), one function per term.
+//
+// Notation (RZ; 1D cylindrical drops z; Cartesian geometries have q1 = b = 0
+// and no hoop terms). For the pair (i, j) with the ring kernel W = W_c(ij)
+// and its ratios q1 = 1 - I1/I0, b = I1/(xi I0) (kernel/pair_kernel.hpp,
+// eqs. 12-23), R1 = I1/I0 = 1 - q1:
+//   dr = r_i - r_j, dz = z_i - z_j,
+//   d_i = (r_i - r_j R1, dz)   with grad_i W_c = -(2/h^2) d_i W_c   (eqs. 19-20),
+//   d_j = (r_j - r_i R1, -dz)  with grad_j W_c = -(2/h^2) d_j W_c.
+// sigma / rho^2 is written s (compression positive: s = (P I - S) / rho^2).
+//
+// Momentum, eqs. (24)-(25):
+//   a_r += (2/h^2) m_j W [ (s_i^rr + s_j^rr + Pi) d_i^r + (s_i^rz + s_j^rz R1) dz + r_i b (s_j^tt - s_j^rr) ]
+//   a_z += (2/h^2) m_j W [ s_i^rz d_i^r - s_j^rz d_j^r + (s_i^zz + s_j^zz + Pi) dz ]
+//   (eq. 24's j-terms r_i (I0+I2)/(2I0) - r_j I1/I0 = d_i^r - r_i b and r_i (I0-I2)/(2I0) = r_i b);
+//   the j = i term is the hoop self-force (the ring's pull on itself).
+// Velocity-gradient brackets, eqs. (32)-(36):
+//   B_rr = U_i^r d_i^r + U_j^r (d_j^r - r_j b),   B_zz = (U_i^z - U_j^z) dz,   B_tt = r_j b U_j^r,
+//   B_rz = dz (U_i^r - U_j^r R1) + (U_i^z - U_j^z) d_i^r,
+//   B_w  = dz (U_i^r - U_j^r R1) - (U_i^z - U_j^z) d_i^r   (the spin, docs/derivations.md).
+// Energy, eq. (32): de_i = -(s_i^rr D_rr + s_i^zz D_zz + s_i^tt D_tt + 2 s_i^rz D_rz) with
+//   D_aa = (2/h^2) sum_j m_j W B_aa, D_rz = (1/h^2) sum_j m_j W B_rz; continuity
+//   drho_i = -(D_rr + D_zz + D_tt), the exact time derivative of summation density.
+//   Strain rates (33)-(36) are the same sums with m_j / rho_j.
+// Viscosity, eq. (39): <U_ij.x_ij> = dr dU_r + dz dU_z + (r_i U_j^r + U_i^r r_j) q1,
+//   <|x_ij|^2> = dr^2 + dz^2 + 2 r_i r_j q1, mu = h <U.x> / (<|x|^2> + eta^2 h^2) for <U.x> < 0,
+//   Pi = (-alpha cbar mu + beta mu^2) / rhobar, entering like s_i + s_j, and with half of
+//   (U_i.d_i + U_j.d_j) in the energy, so that the pair conserves energy.
+// Heat flux, eq. (40): de_i += -(4/h^2) m_j kappa_ij (e_i - e_j) W / rhobar, kappa_ij = h (g1 cbar + g2 |mu_ij|).
+//
+// Every function here is pure and works on one pair (V = double) or on two
+// at once (V = v2d: lane-wise IEEE arithmetic, the same bits as the scalar
+// operations), so the sweep may batch pairs without changing a result.
+// <U.x>, <|x|^2>, mu, Pi and U_i.d_i + U_j.d_j are symmetric in i, j; the
+// side of j is the side of i with i and j exchanged (dr, dz -> -dr, -dz,
+// d_i <-> d_j), so one function computes both sides.
+#pragma once
+#include <algorithm>
+
+#include "physics/options.hpp"
+
+namespace csph::pair {
+
+// Two doubles in an SSE register (GCC vector extension).
+typedef double v2d __attribute__((vector_size(16)));
+template <class V> inline V vmin(V a, V b) { return b < a ? b : a; } // std::min(a, b), lane-wise
+template <class V> inline V vmax(V a, V b) { return a < b ? b : a; } // std::max(a, b), lane-wise
+
+// The constants of the pair terms.
+struct Coefficients {
+  double h, two_h2, one_h2, half_two_h2, alpha, beta, eta2h2, g1, g2;
+  bool hoop; // the hoop self-force (the i = j term of eqs. 24-25)
+  static Coefficients of(const PhysicsOptions &o)
+  {
+    const double h = o.h;
+    return Coefficients{h,       2.0 / (h * h), 1.0 / (h * h), 0.5 * (2.0 / (h * h)), o.alpha, o.beta,
+                        o.eta * o.eta * h * h, o.g1, o.g2, o.hoop_self_force};
+  }
+};
+
+// The ring averages of a pair (eqs. 19-20, 39), for D coordinates.
+template <class V, int D> struct PairGeometry {
+  V dx[D]; // x_i - x_j
+  V di0;   // d_i^r = r_i - r_j R1 (Cartesian: x_i - x_j)
+  V dj0;   // d_j^r = r_j - r_i R1
+  V dot;   // <U_ij . x_ij>
+  V dist2; // <|x_ij|^2>
+  V Udd;   // U_i.d_i + U_j.d_j
+};
+template <bool Ring, int D, class V>
+inline __attribute__((always_inline)) PairGeometry<V, D> pair_geometry(const V *xi, const V *xj, const V *vi,
+                                                                       const V *vj, V q2, V q1)
+{
+  PairGeometry<V, D> g;
+  for (int d = 0; d < D; ++d) g.dx[d] = xi[d] - xj[d];
+  g.dot = g.dx[0] * (vi[0] - vj[0]);
+  for (int d = 1; d < D; ++d) g.dot += g.dx[d] * (vi[d] - vj[d]);
+  const V ri = xi[0], rj = xj[0];
+  g.di0 = g.dx[0];
+  g.dj0 = -g.dx[0];
+  g.dist2 = q2;
+  if constexpr (Ring) {
+    g.di0 += rj * q1;                       // eq. (19): r_i - r_j I1/I0
+    g.dj0 += ri * q1;                       // eq. (20)
+    g.dot += (ri * vj[0] + vi[0] * rj) * q1; // eq. (39): <U_ij . x_ij>
+    g.dist2 += 2.0 * ri * rj * q1;          // eq. (39): <|x_ij|^2>
+  }
+  g.Udd = vi[0] * g.di0 + vj[0] * g.dj0; // U_i.d_i + U_j.d_j (eq. 32)
+  for (int d = 1; d < D; ++d) g.Udd += vi[d] * g.dx[d] + vj[d] * -g.dx[d];
+  return g;
+}
+
+// Artificial viscosity, eq. (39): mu_ij and Pi_ij (with cbar, rhobar, which
+// the heat flux shares). mu = h min(<U.x>, 0) / (...): Pi = 0 for receding
+// pairs without a branch.
+template <class V> struct Viscosity {
+  V mu, Pi, cbar, rhobar;
+};
+template <class V>
+inline __attribute__((always_inline)) Viscosity<V> artificial_viscosity(V dot, V dist2, V ci, V cj, V rhoi, V rhoj,
+                                                                        const Coefficients &K)
+{
+  Viscosity<V> q;
+  q.mu = K.h * vmin(dot, V{}) / (dist2 + K.eta2h2);                     // eq. (39): mu_ij
+  q.cbar = 0.5 * (ci + cj);
+  q.rhobar = 0.5 * (rhoi + rhoj);
+  q.Pi = (-K.alpha * q.cbar * q.mu + K.beta * q.mu * q.mu) / q.rhobar; // eq. (39): Pi_ij
+  return q;
+}
+
+// The viscous heating of a pair, half of Pi (U_i.d_i + U_j.d_j) (2/h^2) to
+// each side (eqs. 32, 39): PU, of which a side gets m_partner W PU.
+template <class V> inline V viscous_heating(V Pi, V Udd, const Coefficients &K) { return K.half_two_h2 * Pi * Udd; }
+
+// Artificial heat flux, eq. (40): the factor hq of the pair, of which side i
+// gets de_i -= m_j hq (e_i - e_j).
+template <class V> inline V heat_flux_factor(V W, const Viscosity<V> &q, const Coefficients &K)
+{
+  const V kappa = K.h * (K.g1 * q.cbar + K.g2 * -q.mu); // kappa_ij = h (g1 cbar + g2 |mu_ij|)
+  return 2.0 * K.two_h2 * W * kappa / q.rhobar;         // eq. (40): (4/h^2) kappa W / rhobar
+}
+template <class V> inline V heat_conduction(V m_partner, V hq, V de) { return m_partner * hq * de; }
+
+// Momentum of a gas, eqs. (24)-(25) with s = P / rho^2 (no deviator):
+// (s_i + s_j + Pi) (2/h^2) m_j W d_i, the factor before d_i.
+template <class V> inline V gas_momentum_factor(V mW, V sij, const Coefficients &K) { return K.two_h2 * mW * sij; }
+
+// Momentum with the whole stress tensor, eqs. (24)-(25): one side A of a pair
+// with partner Q (dA = d_A^r, dQ = d_Q^r, dz = z_A - z_Q), the hoop term
+// r_A b (s_Q^tt - s_Q^rr) included. Adds to a_r, a_z.
+struct Stress {
+  double r, srr, szz, srz, stt; // r and sigma / rho^2
+};
+inline void solid_momentum(const Stress &A, const Stress &Q, double mW, double dA, double dQ, double dz, double b,
+                           double R1, double Pi, const Coefficients &K, double &ar, double &az)
+{
+  const double cw = K.two_h2 * mW;
+  ar += cw * ((A.srr + Q.srr + Pi) * dA + (A.srz + Q.srz * R1) * dz + A.r * b * (Q.stt - Q.srr)); // eq. (24)
+  az += cw * (A.srz * dA - Q.srz * dQ + (A.szz + Q.szz + Pi) * dz);                             // eq. (25)
+}
+
+// The velocity-gradient brackets of side A (eqs. 32-36), partner Q with
+// radius rQ and radial velocity vrQ; B_zz = (U_A^z - U_Q^z) dz is the pair's.
+struct Brackets {
+  double rr, tt, rz, w;
+};
+inline Brackets velocity_brackets(double vrA, double rQ, double vrQ, double dA, double dQ, double dz, double dvz,
+                                  double b, double R1)
+{
+  Brackets B;
+  B.rr = vrA * dA + vrQ * (dQ - rQ * b); // eqs. (32), (33): B_rr
+  B.tt = rQ * b * vrQ;                   // eqs. (32), (35): B_tt (the hoop strain rate)
+  const double t = dz * (vrA - vrQ * R1), w = dvz * dA;
+  B.rz = t + w; // eqs. (32), (36): B_rz
+  B.w = t - w;  // the spin (docs/derivations.md)
+  return B;
+}
+
+// Energy of a gas particle, eq. (32): de = -s D + viscous heating + heat flux,
+// with D = (2/h^2) sum m_j W (U_i.d_i + U_j.d_j) the velocity divergence.
+inline double gas_energy_rate(double s, double D, double visc, double heat) { return -s * D + visc + heat; }
+
+// Energy with the whole stress tensor, eq. (32).
+inline double solid_energy_rate(const Stress &s, double D_rr, double D_zz, double D_tt, double D_rz, double visc,
+                                double heat)
+{
+  return -(s.srr * D_rr + s.szz * D_zz + s.stt * D_tt + 2.0 * s.srz * D_rz) + visc + heat;
+}
+
+} // namespace csph::pair
