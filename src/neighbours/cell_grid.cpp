@@ -128,7 +128,15 @@ void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int 
     key_[i] = key;
   }
 
-  // Sort by key, ties by input index.
+  sort_by_cell(total_d);
+  index_stencils(str);
+}
+
+// Sorts the points by cell key, ties by input index (a counting sort on a
+// dense grid).
+void CellGrid::sort_by_cell(double total_d)
+{
+  const int n = n_;
   order_.resize(n);
   if (dense_) {
     ncells_ = static_cast<long>(total_d);
@@ -144,7 +152,13 @@ void CellGrid::bin(int dim, int n, const double *const *xin, double cutoff, int 
     std::sort(order_.begin(), order_.end(),
               [&](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
   }
+}
 
+// The occupied cells and, per occupied cell, the index ranges of its
+// forward and backward half stencils.
+void CellGrid::index_stencils(const std::int64_t *str)
+{
+  const int n = n_, dim = dim_, m = sub_;
   // Occupied cells.
   cell_of_.resize(n);
   occ_key_.clear();

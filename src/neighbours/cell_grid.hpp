@@ -110,6 +110,9 @@ public:
   std::size_t memory_bytes() const;
 
 private:
+  void sort_by_cell(double total_cells);
+  void index_stencils(const std::int64_t *strides);
+
   int dim_ = 0, n_ = 0;
   int sub_ = 2;    // cells per cutoff
   int nrows_ = 0;  // rows of the half stencil besides the own row: 0, m, 2m(m+1) in 1D, 2D, 3D

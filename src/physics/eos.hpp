@@ -6,7 +6,7 @@
 //
 // The paper defers the EOS to its companion "HSLH" (Libersky et al., JCP 109,
 // 67 (1993)); the forms below are the standard ones of that family of codes
-// (see /work/shared/notes/constitutive.md). Everything here is a pure
+// (docs/constitutive.md). Everything here is a pure
 // function: no PETSc, no I/O, no global state, no exceptions. Failure is
 // reported through EosState::status; the values returned with a non-ok status
 // are still finite so that a caller can finish the current evaluation and

@@ -5,7 +5,7 @@
 // Units: stresses, shear modulus and yield strength in Mbar; strain rates and
 // spin in 1/us; plastic strain dimensionless.
 //
-// Sign conventions (see /work/shared/notes/constitutive.md): S is the
+// Sign conventions (docs/constitutive.md): S is the
 // deviatoric stress in the usual tension-positive sense; the SPH momentum
 // equation (paper eq. 1) uses sigma = P I - S (compression positive). The
 // RZ components are rr, zz, rz and the hoop component theta-theta; S is

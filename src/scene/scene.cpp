@@ -36,103 +36,105 @@ template <class Visit> void lattice(int dim, const double *lo, const double *hi,
 }
 } // namespace
 
-InitialParticles make_particles(const std::vector<Body> &bodies, const StateLayout &layout, double h,
-                                const std::vector<std::string> &material_names, const PhysicsOptions &physics)
+namespace {
+
+// The lattice of body k, appended to out (ids from next_id on).
+void add_body(const Body &B, size_t k, const StateLayout &layout, double h,
+              const std::vector<std::string> &material_names, const PhysicsOptions &physics, int &next_id,
+              InitialParticles &out)
 {
   const Geometry g = layout.geometry;
   const int dim = layout.dim;
   const bool cyl = is_cylindrical(g);
-  InitialParticles out;
-  int next_id = 0;
-  for (size_t k = 0; k < bodies.size(); ++k) {
-    const Body &B = bodies[k];
-    const int kk = static_cast<int>(k);
-    const double dx = h / B.particles_per_h;
-    const auto mat_it = std::find(material_names.begin(), material_names.end(), B.material);
-    const int mat = static_cast<int>(mat_it - material_names.begin());
-    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, centre[3] = {0, 0, 0};
-    const bool sphere = B.shape == "sphere";
-    if (sphere) {
-      if (B.center.size() != size_t(dim))
-        throw UserError(body_option(kk, "center") + ": needs " + std::to_string(dim) + " comma-separated values for geometry " + geometry_name(g));
-      if (cyl && B.center[0] != 0.0)
-        throw UserError(body_option(kk, "center") + ": a sphere in " + std::string(geometry_name(g)) + " must be centred on the axis (r = 0)");
-      for (int d = 0; d < dim; ++d) {
-        centre[d] = B.center[d];
-        lo[d] = centre[d] - B.radius;
-        hi[d] = centre[d] + B.radius;
-      }
-      if (cyl) lo[0] = 0.0; // the lattice starts on the axis: r = (k + 1/2) dx
-    } else {
-      if (B.lo.size() != size_t(dim) || B.hi.size() != size_t(dim))
-        throw UserError(body_option(kk, "lo") + " / " + body_option(kk, "hi") + ": need " + std::to_string(dim) + " comma-separated values each for geometry " + geometry_name(g));
-      for (int d = 0; d < dim; ++d) {
-        lo[d] = B.lo[d];
-        hi[d] = B.hi[d];
-        if (!(hi[d] > lo[d])) throw UserError(body_option(kk, "hi") + ": every component must exceed " + body_option(kk, "lo"));
-      }
-      if (cyl && lo[0] < 0.0) throw UserError(body_option(kk, "lo") + ": the radial coordinate must be >= 0");
+  const int kk = static_cast<int>(k);
+  const double dx = h / B.particles_per_h;
+  const auto mat_it = std::find(material_names.begin(), material_names.end(), B.material);
+  const int mat = static_cast<int>(mat_it - material_names.begin());
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, centre[3] = {0, 0, 0};
+  const bool sphere = B.shape == "sphere";
+  if (sphere) {
+    if (B.center.size() != size_t(dim))
+      throw UserError(body_option(kk, "center") + ": needs " + std::to_string(dim) + " comma-separated values for geometry " + geometry_name(g));
+    if (cyl && B.center[0] != 0.0)
+      throw UserError(body_option(kk, "center") + ": a sphere in " + std::string(geometry_name(g)) + " must be centred on the axis (r = 0)");
+    for (int d = 0; d < dim; ++d) {
+      centre[d] = B.center[d];
+      lo[d] = centre[d] - B.radius;
+      hi[d] = centre[d] + B.radius;
     }
-    if (!sphere && physics.periodic_z) {
-      const double L = physics.periodic_zmax - physics.periodic_zmin;
-      const double cells = L / dx;
-      if (std::abs(cells - std::round(cells)) > 1e-9 * cells)
-        throw UserError("-csph_periodic_z: the period " + std::to_string(L) + " must be a whole number of lattice spacings (h/particles_per_h = " + std::to_string(dx) + ")");
+    if (cyl) lo[0] = 0.0; // the lattice starts on the axis: r = (k + 1/2) dx
+  } else {
+    if (B.lo.size() != size_t(dim) || B.hi.size() != size_t(dim))
+      throw UserError(body_option(kk, "lo") + " / " + body_option(kk, "hi") + ": need " + std::to_string(dim) + " comma-separated values each for geometry " + geometry_name(g));
+    for (int d = 0; d < dim; ++d) {
+      lo[d] = B.lo[d];
+      hi[d] = B.hi[d];
+      if (!(hi[d] > lo[d])) throw UserError(body_option(kk, "hi") + ": every component must exceed " + body_option(kk, "lo"));
     }
-    {
-      // A lattice too large to build (hours, or more memory than there is) is
-      // a mistake in h, particles_per_h or the size.
-      double points = 1.0;
-      for (int d = 0; d < dim; ++d) points *= std::floor((hi[d] - lo[d]) / dx + 1e-9);
-      if (!(points <= 1e8)) {
-        std::ostringstream s;
-        s << "body " << k << ": its lattice would have " << points << " points (more than 1e8); increase -csph_h or reduce "
-          << body_option(kk, "particles_per_h") << " or the body's size";
-        throw UserError(s.str());
-      }
-    }
-    const int before = out.constants.size();
-    lattice(dim, lo, hi, dx, [&](const double *p) {
-      if (sphere) {
-        double R2 = 0.0;
-        for (int d = 0; d < dim; ++d) R2 += (p[d] - centre[d]) * (p[d] - centre[d]);
-        if (R2 >= B.radius * B.radius || R2 < B.inner_radius * B.inner_radius) return;
-      }
-      // Mass of the lattice cell: a torus 2 pi r dx^2 (rz), a shell per unit
-      // length 2 pi r dx (cyl1d), dx^dim in Cartesian geometries.
-      double volume = std::pow(dx, dim);
-      if (cyl) volume *= 2.0 * kPi * p[0];
-      out.constants.mass.push_back(B.density * volume);
-      out.constants.material.push_back(mat);
-      out.constants.id.push_back(next_id++);
-      out.spacing.push_back(dx);
-      std::vector<double> u(layout.nfields, 0.0);
-      double rel[3] = {0, 0, 0}, len = 0.0;
-      const int radial_dims = (B.velocity_mode == "cylindrical") ? (g == Geometry::rz ? 1 : std::min(dim, 2)) : dim;
-      for (int d = 0; d < radial_dims; ++d) {
-        rel[d] = p[d] - centre[d];
-        len += rel[d] * rel[d];
-      }
-      len = std::sqrt(len);
-      for (int d = 0; d < dim; ++d) {
-        u[layout.pos + d] = p[d];
-        double v = 0.0;
-        if (B.velocity_mode == "uniform") v = B.velocity.empty() ? 0.0 : B.velocity[d];
-        else if (d < radial_dims && len > 0) v = -B.speed * rel[d] / len;
-        u[layout.vel + d] = v;
-      }
-      if (layout.rho >= 0) u[layout.rho] = B.density;
-      u[layout.e] = B.energy;
-      out.state.insert(out.state.end(), u.begin(), u.end());
-    });
-    if (out.constants.size() == before)
-      throw UserError("body " + std::to_string(k) + " (" + body_option(kk, "shape") + " " + B.shape + "): no particle fits; increase its size or " + body_option(kk, "particles_per_h"));
+    if (cyl && lo[0] < 0.0) throw UserError(body_option(kk, "lo") + ": the radial coordinate must be >= 0");
   }
+  if (!sphere && physics.periodic_z) {
+    const double L = physics.periodic_zmax - physics.periodic_zmin;
+    const double cells = L / dx;
+    if (std::abs(cells - std::round(cells)) > 1e-9 * cells)
+      throw UserError("-csph_periodic_z: the period " + std::to_string(L) + " must be a whole number of lattice spacings (h/particles_per_h = " + std::to_string(dx) + ")");
+  }
+  {
+    // A lattice too large to build (hours, or more memory than there is) is
+    // a mistake in h, particles_per_h or the size.
+    double points = 1.0;
+    for (int d = 0; d < dim; ++d) points *= std::floor((hi[d] - lo[d]) / dx + 1e-9);
+    if (!(points <= 1e8)) {
+      std::ostringstream s;
+      s << "body " << k << ": its lattice would have " << points << " points (more than 1e8); increase -csph_h or reduce "
+        << body_option(kk, "particles_per_h") << " or the body's size";
+      throw UserError(s.str());
+    }
+  }
+  const int before = out.constants.size();
+  lattice(dim, lo, hi, dx, [&](const double *p) {
+    if (sphere) {
+      double R2 = 0.0;
+      for (int d = 0; d < dim; ++d) R2 += (p[d] - centre[d]) * (p[d] - centre[d]);
+      if (R2 >= B.radius * B.radius || R2 < B.inner_radius * B.inner_radius) return;
+    }
+    // Mass of the lattice cell: a torus 2 pi r dx^2 (rz), a shell per unit
+    // length 2 pi r dx (cyl1d), dx^dim in Cartesian geometries.
+    double volume = std::pow(dx, dim);
+    if (cyl) volume *= 2.0 * kPi * p[0];
+    out.constants.mass.push_back(B.density * volume);
+    out.constants.material.push_back(mat);
+    out.constants.id.push_back(next_id++);
+    out.spacing.push_back(dx);
+    std::vector<double> u(layout.nfields, 0.0);
+    double rel[3] = {0, 0, 0}, len = 0.0;
+    const int radial_dims = (B.velocity_mode == "cylindrical") ? (g == Geometry::rz ? 1 : std::min(dim, 2)) : dim;
+    for (int d = 0; d < radial_dims; ++d) {
+      rel[d] = p[d] - centre[d];
+      len += rel[d] * rel[d];
+    }
+    len = std::sqrt(len);
+    for (int d = 0; d < dim; ++d) {
+      u[layout.pos + d] = p[d];
+      double v = 0.0;
+      if (B.velocity_mode == "uniform") v = B.velocity.empty() ? 0.0 : B.velocity[d];
+      else if (d < radial_dims && len > 0) v = -B.speed * rel[d] / len;
+      u[layout.vel + d] = v;
+    }
+    if (layout.rho >= 0) u[layout.rho] = B.density;
+    u[layout.e] = B.energy;
+    out.state.insert(out.state.end(), u.begin(), u.end());
+  });
+  if (out.constants.size() == before)
+    throw UserError("body " + std::to_string(k) + " (" + body_option(kk, "shape") + " " + B.shape + "): no particle fits; increase its size or " + body_option(kk, "particles_per_h"));
+}
 
-  // Mirror and periodic boundaries: the particles on one side of the mirror
-  // plane (their images are the other side), within the period (wrapped
-  // positions beyond it would fall on other particles).
-  const int ax = dim - 1;
+// Mirror and periodic boundaries: the particles on one side of the mirror
+// plane (their images are the other side), within the period (wrapped
+// positions beyond it would fall on other particles).
+void check_boundaries(const InitialParticles &out, const StateLayout &layout, const PhysicsOptions &physics)
+{
+  const int ax = layout.dim - 1;
   const int np = out.constants.size();
   int below = 0, above = 0;
   for (int i = 0; i < np; ++i) {
@@ -151,9 +153,13 @@ InitialParticles make_particles(const std::vector<Body> &bodies, const StateLayo
       << " particles below, " << above << " above); put them on one side";
     throw UserError(s.str());
   }
+}
 
-  // Bodies must not overlap: no two particles of different bodies closer
-  // than half the smaller lattice spacing.
+// Bodies must not overlap: no two particles of different bodies closer
+// than half the smaller lattice spacing.
+void check_overlap(const InitialParticles &out, size_t nbodies, const StateLayout &layout)
+{
+  const int dim = layout.dim;
   const int n = out.constants.size();
   std::vector<double> x(size_t(dim) * n);
   double dmax = 0.0;
@@ -161,7 +167,7 @@ InitialParticles make_particles(const std::vector<Body> &bodies, const StateLayo
     for (int d = 0; d < dim; ++d) x[dim * i + d] = out.state[size_t(layout.nfields) * i + layout.pos + d];
     dmax = std::max(dmax, out.spacing[i]);
   }
-  if (bodies.size() > 1 && n > 0) {
+  if (nbodies > 1 && n > 0) {
     // Within one body lattice points are a full spacing apart, so a closer
     // pair belongs to two bodies.
     NeighbourSearch search;
@@ -180,6 +186,18 @@ InitialParticles make_particles(const std::vector<Body> &bodies, const StateLayo
       }
     }
   }
+}
+
+} // namespace
+
+InitialParticles make_particles(const std::vector<Body> &bodies, const StateLayout &layout, double h,
+                                const std::vector<std::string> &material_names, const PhysicsOptions &physics)
+{
+  InitialParticles out;
+  int next_id = 0;
+  for (size_t k = 0; k < bodies.size(); ++k) add_body(bodies[k], k, layout, h, material_names, physics, next_id, out);
+  check_boundaries(out, layout, physics);
+  check_overlap(out, bodies.size(), layout);
   return out;
 }
 
