@@ -1,5 +1,6 @@
-// The SPH right-hand side: uniform stress gives no force (with the hoop
-// self-force, and not without it), the ring kernel is normalised near the
+// The SPH right-hand side: uniform pressure gives no force (with the hoop
+// self-force, and not without it; a uniform deviator with S_tt != S_rr is
+// not an equilibrium: test_pair_analytic.cpp), the ring kernel is normalised near the
 // axis, axial momentum and energy are conserved to round-off in every
 // evaluation, and continuity is the time derivative of summation density.
 #include <catch2/catch.hpp>
@@ -14,44 +15,10 @@
 
 using namespace csph;
 using test::copper;
+using test::Block;
+using test::make_block;
 
 namespace {
-
-struct Block {
-  StateLayout layout;
-  PhysicsOptions opt;
-  std::vector<Material> materials;
-  InitialParticles init;
-};
-
-// A block of tori r in [0, R], z in [-Z, Z] (or shells r in [0, R] in 1D).
-Block make_block(Geometry g, double h, double pph, double R, double Z, bool continuity = true,
-                 bool strength = false)
-{
-  Block b;
-  b.layout = StateLayout::make(g, continuity, strength);
-  b.opt.geometry = g;
-  b.opt.h = h;
-  b.materials = {strength ? copper() : test::ideal_gas()};
-  Body body;
-  body.shape = "rectangle";
-  body.material = b.materials[0].name;
-  body.particles_per_h = pph;
-  body.density = strength ? 8.93 : 1.0;
-  body.energy = 1.0;
-  if (dimension(g) == 1) {
-    body.lo = {0.0};
-    body.hi = {R};
-  } else if (dimension(g) == 3) {
-    body.lo = {-R, -R, -Z};
-    body.hi = {R, R, Z};
-  } else {
-    body.lo = {g == Geometry::rz ? 0.0 : -R, -Z};
-    body.hi = {R, Z};
-  }
-  b.init = make_particles({body}, b.layout, h, {b.materials[0].name}, b.opt);
-  return b;
-}
 
 // Largest |a| over particles further than `margin` from the free surfaces
 // (the axis is not a surface), in units of P / (rho h).
@@ -139,31 +106,6 @@ TEST_CASE("uniform pressure: no interior force in 1D cylindrical shells", "[sph]
   const double axis = interior_residual(b, f, u, R, 0.0, 3.0 * h, P, 1.0, 0.0, 3.0 * h);
   WARN("uniform pressure, cyl1d, 2 particles per h: max interior |a| / (P/(rho h)) = " << res << " for r > 3h, " << axis
                                                                                      << " for r < 3h");
-  CHECK(res < 1e-3);
-  CHECK(axis < 0.05);
-}
-
-TEST_CASE("uniform stress (S_tt != S_rr) in a solid touching the axis gives no interior force", "[sph][physics][strength]")
-{
-  const double h = 1.0, R = 12.0, Z = 6.0;
-  Block b = make_block(Geometry::rz, h, 2.0, R, Z, true, true);
-  const StateLayout &L = b.layout;
-  std::vector<double> u = b.init.state, f(u.size());
-  // A uniform deviator with all four components different: S_tt = -(S_rr+S_zz).
-  for (int i = 0; i < b.init.constants.size(); ++i) {
-    double *ui = &u[size_t(L.nfields) * i];
-    ui[L.s_rr] = 2e-3;
-    ui[L.s_zz] = -0.5e-3;
-    ui[L.s_rz] = 0.7e-3;
-  }
-  SphModel model(b.opt, b.layout, b.materials, b.init.constants);
-  model.rhs(u.data(), f.data());
-  const double P = model.pressure()[0];
-  const double scale = std::abs(P) + 2e-3;
-  const double res = interior_residual(b, f, u, R, Z, 3.0 * h, scale, 8.93, 3.0 * h);
-  const double axis = interior_residual(b, f, u, R, Z, 3.0 * h, scale, 8.93, 0.0, 3.0 * h);
-  WARN("uniform stress, RZ, 2 particles per h: max interior |a| / (|sigma|/(rho h)) = " << res << " for r > 3h, " << axis
-                                                                                      << " for r < 3h");
   CHECK(res < 1e-3);
   CHECK(axis < 0.05);
 }

@@ -1,10 +1,12 @@
-// Shared by the unit tests: an ideal gas, copper (Table I), and the
-// disordering of a lattice state.
+// Shared by the unit tests: an ideal gas, copper (Table I), the
+// disordering of a lattice state, and a lattice block.
 #pragma once
 #include <random>
 
 #include "physics/layout.hpp"
 #include "physics/material.hpp"
+#include "physics/options.hpp"
+#include "scene/scene.hpp"
 
 namespace csph::test {
 
@@ -49,6 +51,44 @@ inline void disorder_particle(double *ui, const StateLayout &L, double jitter, s
     ui[L.s_zz] = 1e-3 * U(rng);
     ui[L.s_rz] = 1e-3 * U(rng);
   }
+}
+
+// A lattice block of one material: tori r in [0, R], z in [-Z, Z] (RZ),
+// shells r in [0, R] (1D), a square/cube [-R, R]^d x [-Z, Z] (Cartesian).
+struct Block {
+  StateLayout layout;
+  PhysicsOptions opt;
+  std::vector<Material> materials;
+  InitialParticles init;
+};
+
+// A block of tori r in [0, R], z in [-Z, Z] (or shells r in [0, R] in 1D).
+inline Block make_block(Geometry g, double h, double pph, double R, double Z, bool continuity = true,
+                 bool strength = false)
+{
+  Block b;
+  b.layout = StateLayout::make(g, continuity, strength);
+  b.opt.geometry = g;
+  b.opt.h = h;
+  b.materials = {strength ? copper() : ideal_gas()};
+  Body body;
+  body.shape = "rectangle";
+  body.material = b.materials[0].name;
+  body.particles_per_h = pph;
+  body.density = strength ? 8.93 : 1.0;
+  body.energy = 1.0;
+  if (dimension(g) == 1) {
+    body.lo = {0.0};
+    body.hi = {R};
+  } else if (dimension(g) == 3) {
+    body.lo = {-R, -R, -Z};
+    body.hi = {R, R, Z};
+  } else {
+    body.lo = {g == Geometry::rz ? 0.0 : -R, -Z};
+    body.hi = {R, Z};
+  }
+  b.init = make_particles({body}, b.layout, h, {b.materials[0].name}, b.opt);
+  return b;
 }
 
 } // namespace csph::test
