@@ -66,21 +66,13 @@ inline SweepCost measure_sweep(csph::SphModel &model, int repeats)
     return t;
   };
   const csph::Particles &P = model.particles();
-  auto base = [&](auto &body) {
-    for (int d = 0; d < std::remove_reference_t<decltype(body)>::kDim; ++d) {
-      body.x[d] = P.x[d].data();
-      body.v[d] = P.v[d].data();
-    }
-    body.m = P.m.data();
-    body.kern = model.pair_kernel();
-  };
   csph::dispatch(model.options().geometry, [&](auto geo) {
     using Geo = decltype(geo);
     SearchBody<Geo> search;
-    base(search);
+    search.bind_base(P, model.pair_kernel());
     cost.search = best(cost.search_wall, [&] { cost.pairs = model.sweep(search); });
     csph::DensityBody<Geo> dens;
-    base(dens);
+    dens.bind_base(P, model.pair_kernel());
     std::vector<double> rho(P.ntot);
     dens.rho = rho.data();
     cost.kernel = best(cost.kernel_wall, [&] { model.sweep(dens); });

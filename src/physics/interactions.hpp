@@ -17,6 +17,7 @@
 #include "physics/layout.hpp"
 #include "physics/material.hpp"
 #include "physics/pair_terms.hpp"
+#include "physics/particles.hpp"
 #include "physics/strength.hpp"
 
 namespace csph {
@@ -29,6 +30,16 @@ template <class Geo> struct BodyBase {
   const double *v[3] = {nullptr, nullptr, nullptr};
   const double *m = nullptr;
   kernel::PairKernel kern{};
+  // The positions, velocities and masses of the particles P (internal order).
+  void bind_base(const Particles &P, const kernel::PairKernel &k)
+  {
+    for (int d = 0; d < kDim; ++d) {
+      x[d] = P.x[d].data();
+      v[d] = P.v[d].data();
+    }
+    m = P.m.data();
+    kern = k;
+  }
   inline void kernel(double q2, int i, int j, double &W, double &q1, double &b) const
   {
     kern.template operator()<kRing>(q2, i, j, x[0], W, q1, b);
@@ -124,6 +135,17 @@ template <class Geo, bool Heat> struct GasBody : BodyBase<Geo> {
   const double *c = nullptr, *rho = nullptr, *e = nullptr, *sig = nullptr;
   pair::Coefficients k_{};
   RateRows out{};
+
+  void bind(const Particles &Pa, const kernel::PairKernel &kern, const pair::Coefficients &K, const RateRows &rows)
+  {
+    B::bind_base(Pa, kern);
+    c = Pa.c.data();
+    rho = Pa.rho.data();
+    e = Pa.e.data();
+    sig = Pa.sig_rr.data();
+    k_ = K;
+    out = rows;
+  }
 
   template <class V> struct P { // one particle (or two)
     V x[D], v[D], m, c, rho, sig, e;
@@ -330,6 +352,27 @@ template <bool Heat> struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
   const std::vector<Material> *materials = nullptr;
   pair::Coefficients k_{};
   RateRows out{};
+
+  void bind(const Particles &Pa, const kernel::PairKernel &kern, const pair::Coefficients &K, const RateRows &rows,
+            const std::vector<Material> &mats)
+  {
+    bind_base(Pa, kern);
+    c = Pa.c.data();
+    rho = Pa.rho.data();
+    e = Pa.e.data();
+    vol = Pa.vol.data();
+    srr = Pa.sig_rr.data();
+    szz = Pa.sig_zz.data();
+    srz = Pa.sig_rz.data();
+    stt = Pa.sig_tt.data();
+    s_rr = Pa.s_rr.data();
+    s_zz = Pa.s_zz.data();
+    s_rz = Pa.s_rz.data();
+    mat = Pa.mat.data();
+    materials = &mats;
+    k_ = K;
+    out = rows;
+  }
 
   struct P {
     double x[2], v[2], m, c, rho, vol, e;

@@ -160,24 +160,13 @@ void SphModel::bin(const double *u)
   for (auto *a : {&rho_out_, &p_out_, &c_out_, &P_.max_mu, &P_.accel}) a->resize(n_);
 }
 
-// The arrays every body reads.
-template <class Body> void SphModel::fill(Body &body) const
-{
-  for (int d = 0; d < Body::kDim; ++d) {
-    body.x[d] = P_.x[d].data();
-    body.v[d] = P_.v[d].data();
-  }
-  body.m = P_.m.data();
-  body.kern = pair_kernel();
-}
-
 // Pass 2: summation density of the share, eq. (12).
 void SphModel::sum_density()
 {
   Timed timer(profiler_, Phase::pair_kernel);
   dispatch(opt_.geometry, [&](auto geo) {
     DensityBody<decltype(geo)> body;
-    fill(body);
+    body.bind_base(P_, pair_kernel());
     body.rho = P_.rho.data();
     pair_count_ = sweep(body);
   });
@@ -264,32 +253,11 @@ void SphModel::forces(double *f)
   dispatch(opt_.geometry, layout_.strength, opt_.heat_flux(), [&](auto geo, auto strength, auto heat) {
     if constexpr (decltype(strength)::value) {
       SolidBody<decltype(heat)::value> body;
-      fill(body);
-      body.c = P_.c.data();
-      body.rho = P_.rho.data();
-      body.e = P_.e.data();
-      body.vol = P_.vol.data();
-      body.srr = P_.sig_rr.data();
-      body.szz = P_.sig_zz.data();
-      body.srz = P_.sig_rz.data();
-      body.stt = P_.sig_tt.data();
-      body.s_rr = P_.s_rr.data();
-      body.s_zz = P_.s_zz.data();
-      body.s_rz = P_.s_rz.data();
-      body.mat = P_.mat.data();
-      body.materials = &materials_;
-      body.k_ = co;
-      body.out = out;
+      body.bind(P_, pair_kernel(), co, out, materials_);
       pair_count_ = sweep(body);
     } else {
       GasBody<decltype(geo), decltype(heat)::value> body;
-      fill(body);
-      body.c = P_.c.data();
-      body.rho = P_.rho.data();
-      body.e = P_.e.data();
-      body.sig = P_.sig_rr.data();
-      body.k_ = co;
-      body.out = out;
+      body.bind(P_, pair_kernel(), co, out);
       pair_count_ = sweep(body);
     }
   });

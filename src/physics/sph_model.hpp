@@ -159,7 +159,6 @@ public:
   }
 
 private:
-  template <class Body> void fill(Body &body) const;
   void plan_share();
   void density_to_ghosts();
 
