@@ -5,7 +5,10 @@ static const char help[] =
   "  csph -options_file options/noh-spherical-rz.opts [-csph_h 0.7] [-ts_type ssp] ...\n"
   "The time scheme is PETSc's (-ts_type euler|rk|ssp, -ts_rk_type, -ts_ssp_type); the step\n"
   "is set by the CFL control (-csph_cfl) and optionally by error control (-ts_adapt_type basic).\n"
-  "Monitors: -ts_monitor, -csph_monitor_progress, -csph_monitor_conservation.\n"
+  "Feedback: a progress line every -csph_progress_interval s (default 10); monitors -ts_monitor,\n"
+  "-csph_monitor_progress, -csph_monitor_step, -csph_monitor_conservation (every -ts_monitor_frequency steps).\n"
+  "Exit status: 0 done, 2 bad input, 3 stopped by a detector, 128 + signal after SIGTERM/SIGINT\n"
+  "(143, 130; the checkpoint of the last step written), 1 other errors.\n"
   "Parallel: -csph_threads N (OpenMP) and/or mpiexec -n R csph ...; the answer is the same\n"
   "bit for bit on any number of threads and ranks, and a checkpoint restarts on any.\n\n";
 
@@ -22,7 +25,11 @@ static const char help[] =
 #include <petscts.h>
 
 #include "app/config.hpp"
-#include "app/errors.hpp"
+#include "app/files.hpp"
+#include "app/options_files.hpp"
+#include "app/run_options.hpp"
+#include "errors.hpp"
+#include "integrate/interrupt.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
 #include "kernel/ring_bessel.hpp"
@@ -31,87 +38,49 @@ static const char help[] =
 
 namespace {
 
-// The same existing file (by device and inode), or the same name.
-bool same_file(const std::string &a, const std::string &b)
-{
-  struct stat sa, sb;
-  if (stat(a.c_str(), &sa) == 0 && stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-  return a == b;
-}
-
 // The options files of the run (no output may overwrite one).
 std::vector<std::string> options_files;
 
-// Options files are read by PetscInitialize, which would fail with a
-// multi-line trace: check them first, and those they include
-// ("-options_file NAME" lines), with a one-line message.
-bool options_file_readable(const std::string &path, const std::string &included_from, int depth)
-{
-  struct stat st;
-  std::ifstream f(path);
-  const bool directory = stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-  if (!f || directory) {
-    std::fprintf(stderr, "csph: error: -options_file: cannot read '%s'%s%s%s\n", path.c_str(), directory ? " (a directory)" : "",
-                 included_from.empty() ? "" : ", included from ", included_from.c_str());
-    return false;
-  }
-  options_files.push_back(path);
-  std::string line;
-  while (depth < 8 && std::getline(f, line)) {
-    std::istringstream words(line.substr(0, line.find_first_of("#!%")));
-    std::string word, name;
-    if (!(words >> word) || word != "-options_file") continue;
-    if (!(words >> name)) {
-      std::fprintf(stderr, "csph: error: -options_file: needs a file name (in '%s')\n", path.c_str());
-      return false;
-    }
-    if (!options_file_readable(name, path, depth + 1)) return false;
-  }
-  return true;
-}
-
-bool options_files_readable(int argc, char **argv)
-{
-  for (int k = 1; k < argc; ++k) {
-    if (std::string(argv[k]) == "-options_file") {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "csph: error: -options_file: needs a file name\n");
-        return false;
-      }
-      if (!options_file_readable(argv[k + 1], "", 0)) return false;
-    }
-  }
-  return true;
-}
-
-// A -csph_ option that nothing read is misspelt (or meant for another
-// version). Not checked: material options (a scene may define materials it
-// does not use) and those of bodies beyond -csph_bodies.
-PetscErrorCode check_unused_options(const csph::RunConfig &cfg)
+// -help: every csph option with its default (read_config lists them), then
+// PETSc's time-stepping options; no scene needed, nothing computed.
+PetscErrorCode help_only(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
-  PetscInt n = 0;
-  char **names = NULL, **values = NULL;
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
-  std::string unused;
-  for (PetscInt i = 0; i < n && unused.empty(); ++i) {
-    std::string name = names[i];
-    if (!name.empty() && name[0] == '-') name.erase(0, 1);
-    int body = -1;
-    if (name.rfind("csph_", 0) != 0 || name.rfind("csph_material_", 0) == 0) continue;
-    if (std::sscanf(name.c_str(), "csph_body%d_", &body) == 1 && body >= (int)cfg.bodies.size()) continue;
-    unused = name;
-  }
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  if (!unused.empty()) throw csph::UserError("-" + unused + ": unknown option (-help lists the options)");
+  PetscCall((*PetscHelpPrintf)(comm, "----------------------------------------\n"
+                                     "csph: the PETSc options below are PETSc's TS (time stepping) options; csph takes the explicit schemes\n"
+                                     "  -ts_type euler|rk|ssp, -ts_rk_type, -ts_ssp_type, -ts_adapt_type none|basic, -ts_max_time, -ts_dt,\n"
+                                     "  -ts_max_steps, -ts_monitor, -ts_monitor_frequency N (also for the -csph_monitor_* monitors).\n"
+                                     "  The SNES, KSP and PC (nonlinear and linear solver) options listed with them do not apply.\n"));
+  TS ts;
+  PetscCall(TSCreate(comm, &ts));
+  PetscCall(TSSetProblemType(ts, TS_NONLINEAR));
+  PetscCall(TSSetType(ts, TSRK));
+  PetscCall(TSSetFromOptions(ts));
+  PetscCall(TSDestroy(&ts));
+  PetscFunctionReturn(0);
+}
+
+// A restart takes the options of the run that wrote the checkpoint.
+PetscErrorCode restore_run_options(MPI_Comm comm)
+{
+  PetscFunctionBeginUser;
+  char path[PETSC_MAX_PATH_LEN] = "";
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-csph_restart", path, sizeof path, &set));
+  if (set && *path) PetscCall(csph::restore_options(comm, path, csph::read_checkpoint_options(path)));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode run_csph(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
+  PetscBool help = PETSC_FALSE;
+  PetscCall(PetscOptionsHasHelp(NULL, &help));
+  if (!help) PetscCall(csph::require_scene());
+  if (!help) PetscCall(restore_run_options(comm));
   csph::RunConfig cfg;
   PetscCall(csph::read_config(comm, &cfg));
+  if (help) PetscFunctionReturn(help_only(comm));
   PetscCall(csph::validate_ts_options());
   if (cfg.threads > 0) omp_set_num_threads(cfg.threads);
   if (!cfg.physics.exact_bessel && csph::is_cylindrical(cfg.physics.geometry)) (void)csph::kernel::ring_table();
@@ -132,18 +101,16 @@ PetscErrorCode run_csph(MPI_Comm comm)
   csph::SphModel model(cfg.physics, cfg.layout, cfg.materials, init.constants);
   if (restart && ck.cell_axes[0] >= 0) model.set_cell_axes(ck.cell_axes); // the order of the sums continues
 
-  PetscBool help = PETSC_FALSE;
-  PetscCall(PetscOptionsHasHelp(NULL, &help));
   csph::Integrator integrator(cfg, model);
   PetscCall(integrator.setup(comm, init.state, restart ? ck.time : 0.0, restart ? ck.step : 0, restart ? ck.dt : 0.0));
   const PetscInt restart_step = restart ? ck.step : 0;
+  const double restart_time = restart ? ck.time : 0.0;
   init = csph::InitialParticles(); // each rank keeps only its share from here on
   ck = csph::Checkpoint();
-  if (help) PetscFunctionReturn(0);
-  PetscCall(check_unused_options(cfg));
+  PetscCall(csph::check_unused_options(comm, cfg.out.unused_options));
   for (const std::string &f : options_files) {
-    if (same_file(f, cfg.out.output)) throw csph::UserError("-csph_output: would overwrite the options file '" + f + "'");
-    if (!cfg.out.checkpoint.empty() && same_file(f, cfg.out.checkpoint))
+    if (csph::same_file(f, cfg.out.output)) throw csph::UserError("-csph_output: would overwrite the options file '" + f + "'");
+    if (!cfg.out.checkpoint.empty() && csph::same_file(f, cfg.out.checkpoint))
       throw csph::UserError("-csph_checkpoint: would overwrite the options file '" + f + "'");
   }
   if (!cfg.out.checkpoint.empty()) {
@@ -183,16 +150,18 @@ PetscErrorCode run_csph(MPI_Comm comm)
       PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
                             csph::kernel::ring_table().measured_max_relative_error()));
   }
-  const double t0 = MPI_Wtime();
+  if (restart)
+    PetscCall(PetscPrintf(comm, "csph: restart from %s at t = %g, step %d\n", cfg.out.restart.c_str(), restart_time, (int)restart_step));
+  csph::interrupt::install();
   PetscCall(integrator.run());
-  const double wall = MPI_Wtime() - t0;
   PetscInt steps;
   PetscReal t;
   PetscCall(TSGetStepNumber(integrator.ts(), &steps));
   PetscCall(TSGetTime(integrator.ts(), &t));
-  PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps, %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s\n",
-                        (double)t, (int)steps, integrator.rhs_evaluations(), wall,
-                        wall > 0 ? double(integrator.total_particles()) * steps / wall : 0.0, cfg.out.output.c_str()));
+  // The steps and the wall time of this process (after a restart: since the restart).
+  PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps (%d in this run), %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s\n",
+                        (double)t, (int)steps, (int)(steps - restart_step), integrator.rhs_evaluations(), integrator.progress().elapsed(),
+                        integrator.progress().mean_rate(), cfg.out.output.c_str()));
   if (ranks > 1) {
     std::string held;
     PetscCall(integrator.distribution().summary(&held));
@@ -206,7 +175,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
 
 int main(int argc, char **argv)
 {
-  if (!options_files_readable(argc, argv)) return 2;
+  if (!csph::check_options_files(argc, argv, &options_files)) return 2;
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   PetscBool traceback = PETSC_FALSE;
@@ -229,6 +198,9 @@ int main(int argc, char **argv)
   } catch (const csph::UserError &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 2;
+  } catch (const csph::Interrupted &e) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: interrupted: %s\n", e.what());
+    status = 128 + e.signal;
   } catch (const csph::RunStopped &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: stopped: %s (last good state written)\n", e.what());
     status = 3;

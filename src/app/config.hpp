@@ -28,6 +28,9 @@ struct OutputControl {
   std::string checkpoint;         // -csph_checkpoint
   double checkpoint_dt = 0.0;     // -csph_checkpoint_dt
   std::string restart;            // -csph_restart
+  PetscInt checkpoint_keep = 1;   // -csph_checkpoint_keep: checkpoints kept (FILE, FILE.1, ...)
+  double progress_interval = 10;  // -csph_progress_interval: wall seconds between progress lines; 0: none
+  std::string unused_options = "error"; // -csph_unused_options error | warn
 };
 
 struct RunConfig {
@@ -40,12 +43,20 @@ struct RunConfig {
   OutputControl out;
   int threads = 0;                 // -csph_threads (0: all cores / OMP_NUM_THREADS)
   std::string options_text;        // the options of this run, for the output file
+  bool help = false;               // -help: the blocks were listed, nothing validated
   std::vector<std::string> material_names() const;
 };
 
 // Reads and validates every option; throws UserError naming the offending
-// option and what is allowed.
+// option and what is allowed. Every -csph_ option is read first and an
+// unknown one (a misspelt name, a body beyond -csph_bodies, a material key
+// that does not exist) is refused before any value is validated. With
+// -help the options are listed with their defaults and nothing is validated
+// (cfg->help set).
 PetscErrorCode read_config(MPI_Comm comm, RunConfig *cfg);
+
+// The scenes of the options folder, for the message of a run without one.
+std::vector<std::string> known_scenes();
 
 // Checks the -ts_type family before TSSetFromOptions sees it (explicit
 // schemes that carry the whole state only); throws UserError.

@@ -9,7 +9,8 @@
 
 #include <petscsf.h>
 
-#include "app/errors.hpp"
+#include "errors.hpp"
+#include "integrate/interrupt.hpp"
 #include "io/checkpoint.hpp"
 #include "physics/diagnostics.hpp"
 
@@ -31,26 +32,14 @@ double next_multiple(double t, double every)
   return (std::floor(t / every * (1 + 1e-12) + 1e-12) + 1.0) * every;
 }
 
-double wall_seconds()
-{
-  using clock = std::chrono::steady_clock;
-  static const clock::time_point start = clock::now();
-  return std::chrono::duration<double>(clock::now() - start).count();
-}
-
-// -csph_monitor_progress: step, t, dt, percent of the final time, elapsed, ETA.
+// -csph_monitor_progress: the progress line at every step (every
+// -ts_monitor_frequency steps).
 PetscErrorCode progress_monitor(TS ts, PetscInt step, PetscReal t, Vec, PetscViewerAndFormat *vf)
 {
   PetscFunctionBeginUser;
-  if (!integrator_of(ts)->first_call(0, step)) PetscFunctionReturn(0);
-  PetscReal dt, tmax;
-  PetscCall(TSGetTimeStep(ts, &dt));
-  PetscCall(TSGetMaxTime(ts, &tmax));
-  const double elapsed = wall_seconds();
-  const double frac = tmax > 0 ? t / tmax : 0.0;
-  const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-  PetscCall(PetscViewerASCIIPrintf(vf->viewer, "step %6d  t %-12.6g dt %-11.4e %5.1f%%  elapsed %8.1f s  ETA %8.1f s\n",
-                                   (int)step, (double)t, (double)dt, 100.0 * frac, elapsed, eta));
+  Integrator *I = integrator_of(ts);
+  if (!I->monitor_due(0, step)) PetscFunctionReturn(0);
+  PetscCall(I->print_progress(vf->viewer, step, t));
   PetscFunctionReturn(0);
 }
 
@@ -60,7 +49,7 @@ PetscErrorCode conservation_monitor(TS ts, PetscInt step, PetscReal t, Vec U, Pe
 {
   PetscFunctionBeginUser;
   Integrator *I = integrator_of(ts);
-  if (!I->first_call(2, step)) PetscFunctionReturn(0);
+  if (!I->monitor_due(2, step)) PetscFunctionReturn(0);
   Totals T;
   PetscCall(I->totals(U, &T)); // the sums in one order on any number of ranks
   const Totals &T0 = I->first_totals(T);
@@ -81,7 +70,7 @@ PetscErrorCode step_monitor(TS ts, PetscInt step, PetscReal t, Vec, PetscViewerA
 {
   PetscFunctionBeginUser;
   Integrator *I = integrator_of(ts);
-  if (!I->first_call(1, step)) PetscFunctionReturn(0);
+  if (!I->monitor_due(1, step)) PetscFunctionReturn(0);
   const Integrator::StepRecord &rec = I->last_step_record();
   if (step > 0 && rec.step == step - 1)
     PetscCall(PetscViewerASCIIPrintf(vf->viewer, "step %6d t %-14.8g dt %-12.6e cfl_limit %-12.6e %s (%s, particle id %d)\n",
@@ -242,16 +231,20 @@ PetscErrorCode Integrator::pre_step(TS ts)
     const double stable = limits[which]; // the same on every rank
     const RankedMin *bound[4] = {&L[0], &L[1], &L[2], &density};
     static const char *names[4] = {"courant", "force", "axis", "density"};
-    I->record_ = {step, t, stable, names[which], bound[which]->id};
+    I->record_ = {step, t, stable, names[which], bound[which]->id, names[which]};
     double next = I->adaptive_ ? std::min<double>(dt, stable) : stable;
+    if (next < stable) I->record_.bound = "error control";
+    if (sc.dt_max < next) I->record_.bound = "-csph_dt_max";
     next = std::min(next, sc.dt_max);
     // Land on the next output / final time without leaving a sliver of a step.
     const double event = I->next_event_time(t);
     if (t + next >= event * (1 - 1e-14)) {
       next = event - t; // and exactly: t + next must not fall short of the event by rounding
       while (t + next < event) next = std::nextafter(next, std::numeric_limits<double>::infinity());
+      I->record_.bound = "landing on an output time";
     } else if (t + 2.0 * next > event) {
       next = 0.5 * (event - t);
+      I->record_.bound = "landing on an output time";
     }
     if (!(next >= sc.dt_min)) {
       std::ostringstream s;
@@ -312,8 +305,16 @@ PetscErrorCode Integrator::post_step(TS ts)
   PetscCall(VecRestoreArray(U, &u));
   if (!bad.empty()) PetscCall(I->stop(bad, step, t));
   if (returned) PetscCall(TSRestartStep(ts)); // the state changed: no first-same-as-last reuse
+  // SIGTERM / SIGINT: end the run after this step, on every rank together.
+  int signal = interrupt::caught();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &signal, 1, MPI_INT, MPI_MAX, I->comm_));
   TSConvergedReason reason;
   PetscCall(TSGetConvergedReason(ts, &reason));
+  if (signal && reason == TS_CONVERGED_ITERATING) {
+    I->interrupted_ = signal;
+    PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
+    PetscFunctionReturn(0);
+  }
   if (migrate && reason == TS_CONVERGED_ITERATING && t < I->t_final_) {
     I->migrate_pending_ = true; // TSSolve returns after this step; run() migrates and resumes
     PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
@@ -340,9 +341,26 @@ PetscErrorCode Integrator::write_checkpoint_now(const double *u, PetscInt step, 
   PetscCall(PetscLogEventBegin(output_event_, 0, 0, 0, 0));
   NaturalSlice slice;
   PetscCall(dist_.to_natural(u, false, &slice));
-  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, slice, cfg_.scene, t, step, dt));
+  PetscCall(write_checkpoint(comm_, cfg_.out.checkpoint, model_, slice, cfg_.scene, cfg_.options_text, (int)cfg_.out.checkpoint_keep, t,
+                             step, dt));
   PetscCall(PetscLogEventEnd(output_event_, 0, 0, 0, 0));
   last_checkpoint_step_ = step;
+  PetscCall(PetscPrintf(comm_, "csph: checkpoint written: %s (t = %g, step %d)\n", cfg_.out.checkpoint.c_str(), t, (int)step));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Integrator::print_progress(PetscViewer viewer, PetscInt step, double t)
+{
+  PetscFunctionBeginUser;
+  progress_.record(step, t);
+  PetscReal dt;
+  PetscCall(TSGetTimeStep(ts_, &dt));
+  const bool taken = step > 0 && record_.step == step - 1; // the step just taken, and what bounded it
+  const char *bound = cfg_.step.courant == 0 ? "fixed -ts_dt" : taken ? record_.bound : "next step";
+  const std::string line = progress_.line(taken ? t - record_.t : (double)dt, bound) + "\n";
+  if (viewer) PetscCall(PetscViewerASCIIPrintf(viewer, "%s", line.c_str()));
+  else PetscCall(PetscPrintf(comm_, "%s", line.c_str()));
+  progress_.mark_printed();
   PetscFunctionReturn(0);
 }
 
@@ -371,6 +389,14 @@ PetscErrorCode Integrator::output_monitor(TS ts, PetscInt step, PetscReal t, Vec
     I->next_checkpoint_ = next_multiple(t, dt_ck);
     // A restarted run starts this step afresh; so does the uninterrupted one.
     PetscCall(TSRestartStep(ts));
+  }
+  // The progress line: every -csph_progress_interval wall seconds, at each
+  // checkpoint and at a snapshot (at most one a second, however many).
+  if (I->first_call(3, step)) {
+    I->progress_.record(step, t);
+    const double every = I->cfg_.out.progress_interval, since = I->progress_.since_printed();
+    if (every > 0 && step > 0 && (ck_due || since >= every || (snap_due && since >= std::min(1.0, every))))
+      PetscCall(I->print_progress(NULL, step, t));
   }
   PetscFunctionReturn(0);
 }
@@ -402,6 +428,9 @@ PetscErrorCode Integrator::setup(MPI_Comm comm, const std::vector<double> &state
   t_final_ = tmax;
   next_snapshot_ = cfg_.out.snapshot_dt > 0 ? next_multiple(t0, cfg_.out.snapshot_dt) : tmax;
   next_checkpoint_ = cfg_.out.checkpoint_dt > 0 ? next_multiple(t0, cfg_.out.checkpoint_dt) : tmax;
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-ts_monitor_frequency", &monitor_every_, &set));
+  progress_.start(t0, step0, tmax, dist_.total());
   PetscFunctionReturn(0);
 }
 
@@ -451,7 +480,7 @@ PetscErrorCode Integrator::create_ts(const std::vector<double> &owned_state, dou
 
   // Monitors: our own by option (listed in -help), snapshots always.
   PetscCall(TSMonitorSet(ts_, output_monitor, this, NULL));
-  PetscCall(TSMonitorSetFromOptions(ts_, "-csph_monitor_progress", "Progress: step, t, dt, percent done, elapsed, ETA", "csph", progress_monitor, NULL));
+  PetscCall(TSMonitorSetFromOptions(ts_, "-csph_monitor_progress", "The progress line at every step", "csph", progress_monitor, NULL));
   PetscCall(TSMonitorSetFromOptions(ts_, "-csph_monitor_step", "Each step against its CFL limit and the binding condition", "csph", step_monitor, NULL));
   PetscCall(TSMonitorSetFromOptions(ts_, "-csph_monitor_conservation", "Totals: mass, axial momentum, kinetic + internal energy, relative changes", "csph", conservation_monitor, NULL));
   PetscFunctionReturn(0);
@@ -460,14 +489,13 @@ PetscErrorCode Integrator::create_ts(const std::vector<double> &owned_state, dou
 PetscErrorCode Integrator::run()
 {
   PetscFunctionBeginUser;
-  wall_seconds();
   for (;;) {
     PetscErrorCode ierr = TSSolve(ts_, U_);
     if (ierr) {
       if (!stop_reason_.empty()) throw RunStopped(stop_reason_);
       PetscCall(ierr);
     }
-    if (!migrate_pending_) break;
+    if (!migrate_pending_ || interrupted_) break;
     // Between two steps: the particles move to the owners of their shares,
     // and the integration resumes on the new Vec at the same t, step and dt.
     migrate_pending_ = false;
@@ -505,6 +533,13 @@ PetscErrorCode Integrator::run()
     std::ostringstream s;
     s << "time integration failed: " << TSConvergedReasons[reason] << " at t = " << t << " (step " << step << ")";
     throw RunStopped(s.str());
+  }
+  if (interrupted_) {
+    std::ostringstream s;
+    s << interrupt::name(interrupted_) << " at t = " << t << " (step " << step << "): the output " << cfg_.out.output << " holds this step; ";
+    if (cfg_.out.checkpoint.empty()) s << "no -csph_checkpoint, so it cannot be continued";
+    else s << "checkpoint " << cfg_.out.checkpoint << " written; continue with: csph -csph_restart " << cfg_.out.checkpoint;
+    throw Interrupted(s.str(), interrupted_);
   }
   PetscFunctionReturn(0);
 }

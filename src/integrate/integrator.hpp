@@ -32,6 +32,7 @@
 #include "app/config.hpp"
 #include "app/partition.hpp"
 #include "integrate/distribution.hpp"
+#include "integrate/progress.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/diagnostics.hpp"
 #include "physics/sph_model.hpp"
@@ -60,7 +61,8 @@ public:
   // restart continues with the step it had).
   PetscErrorCode setup(MPI_Comm comm, const std::vector<double> &state, double t0, PetscInt step0, double dt0 = 0.0);
   // Runs to the final time. Throws RunStopped when a detector stopped the run
-  // (after writing the last good state).
+  // (after writing the last good state), Interrupted after SIGTERM / SIGINT
+  // (after writing the output and the checkpoint of the last step).
   PetscErrorCode run();
 
   TS ts() const { return ts_; }
@@ -80,6 +82,7 @@ private:
   // The Vec of the owned particles' state and the TS over it.
   PetscErrorCode create_ts(const std::vector<double> &owned_state, double t, PetscInt step, double dt);
   PetscErrorCode write_checkpoint_now(const double *u, PetscInt step, double t);
+
   // f = rhs(u) on this rank's particles, reusing the last evaluation when the
   // state is bitwise the same on every rank.
   PetscErrorCode evaluate(const double *u, double *f);
@@ -110,7 +113,10 @@ private:
   bool adaptive_ = false;
   bool migrate_pending_ = false;
   std::string stop_reason_;
+  int interrupted_ = 0; // the signal that ends the run after this step
   long rhs_evaluations_ = 0;
+  Progress progress_;
+  PetscInt monitor_every_ = 1; // -ts_monitor_frequency, for csph's monitors too
 
   bool have_first_totals_ = false;
   Totals first_totals_;
@@ -122,6 +128,7 @@ public:
     double t = 0.0, stable = 0.0;
     const char *binding = "";
     int particle_id = -1;
+    const char *bound = ""; // what set the step: a limit above, -csph_dt_max, an output time, ...
   };
   const StepRecord &last_step_record() const { return record_; }
   // A monitor called again for a step it has shown (TSSolve resumed after a
@@ -132,10 +139,15 @@ public:
     monitored_[monitor] = step;
     return true;
   }
+  // first_call, and a step to show under -ts_monitor_frequency.
+  bool monitor_due(int monitor, PetscInt step) { return first_call(monitor, step) && (monitor_every_ <= 1 || step % monitor_every_ == 0); }
+  const Progress &progress() const { return progress_; }
+  // The progress line of the step just taken (viewer NULL: stdout).
+  PetscErrorCode print_progress(PetscViewer viewer, PetscInt step, double t);
 
 private:
   StepRecord record_;
-  PetscInt monitored_[3] = {-1, -1, -1};
+  PetscInt monitored_[4] = {-1, -1, -1, -1}; // progress, step, conservation, the output monitor's line
   PetscEventProfiler profiler_;
   PetscLogEvent rhs_event_ = 0, output_event_ = 0;
 

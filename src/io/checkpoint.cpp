@@ -10,7 +10,7 @@
 #include <petscvec.h>
 #include <petscviewerhdf5.h>
 
-#include "app/errors.hpp"
+#include "errors.hpp"
 
 namespace csph {
 
@@ -115,10 +115,33 @@ bool has_hdf5_signature(const std::string &path)
   return f.gcount() == 8 && std::memcmp(magic, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
+// Keeps the last keep checkpoints: path.(k-1) -> path.k, ..., path -> path.1
+// (each a rename: every file stays whole).
+void rotate(const std::string &path, int keep)
+{
+  auto name = [&](int k) { return k == 0 ? path : path + "." + std::to_string(k); };
+  for (int k = keep - 1; k >= 1; --k) {
+    std::ifstream probe(name(k - 1));
+    if (probe) std::rename(name(k - 1).c_str(), name(k).c_str());
+  }
+}
+
 } // namespace
 
+std::string read_checkpoint_options(const std::string &path)
+{
+  if (!has_hdf5_signature(path)) return "";
+  PetscViewer viewer;
+  if (PetscViewerHDF5Open(PETSC_COMM_SELF, path.c_str(), FILE_MODE_READ, &viewer)) return "";
+  PetscBool has = PETSC_FALSE;
+  PetscErrorCode err = PetscViewerHDF5HasAttribute(viewer, "/checkpoint", "options", &has);
+  std::string text = !err && has ? read_string_attribute(viewer, "options", &err) : "";
+  PetscViewerDestroy(&viewer);
+  return err ? "" : text;
+}
+
 PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
-                                const std::string &scene, double t, PetscInt step, double dt)
+                                const std::string &scene, const std::string &options, int keep, double t, PetscInt step, double dt)
 {
   PetscFunctionBeginUser;
   const StateLayout &L = model.layout();
@@ -156,8 +179,10 @@ PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const Sp
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "n_particles", PETSC_INT, &ntotal));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "checksum", PETSC_STRING, sum));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "cell_axes", PETSC_STRING, axes.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "options", PETSC_STRING, options.c_str()));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerDestroy(&viewer)); // closes (and flushes) the file
+  if (rank == 0) rotate(path, keep);
   if (rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
     SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot rename checkpoint %s to %s", tmp.c_str(), path.c_str());
   PetscCallMPI(MPI_Barrier(comm));
@@ -178,6 +203,11 @@ PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path, const std
   PetscErrorCode err = PetscViewerHDF5Open(comm, path.c_str(), FILE_MODE_READ, &viewer);
   if (err) throw UserError(what + ": HDF5 cannot open it (truncated or corrupt checkpoint)");
   try {
+    PetscBool snapshots = PETSC_FALSE;
+    PetscCall(PetscViewerHDF5HasGroup(viewer, "/snapshots", &snapshots));
+    if (snapshots)
+      throw UserError(what + ": an output file, not a checkpoint: its snapshots lack what a bitwise continuation needs (the step size, "
+                             "the order of the sums, a fresh start of the step); restart from the -csph_checkpoint file of that run");
     ck->layout = read_string_attribute(viewer, "layout", &err);
     if (err) throw UserError(what + ": not a csph checkpoint (no /checkpoint layout attribute)");
     ck->scene = read_string_attribute(viewer, "scene", &err);

@@ -2,11 +2,13 @@
 //
 // Contents (HDF5 through PETSc's viewer, so it is written collectively):
 //   /checkpoint          attributes layout (e.g. "rz:r,z,v_r,v_z,rho,e"), scene, time,
-//                        step, dt, n_particles, checksum (FNV-1a of the state bytes)
+//                        step, dt, n_particles, checksum (FNV-1a of the state bytes),
+//                        options (the run's options, PetscOptionsGetAll: a restart uses them)
 //   /checkpoint/state    the packed state, N x nfields
 //   /checkpoint/mass     per-particle constants; material and id as integers
 // Written atomically: to FILE.tmp, closed, then renamed over FILE, so the
-// previous checkpoint stays whole until the new one is complete. Read back
+// previous checkpoint stays whole until the new one is complete; with keep
+// N > 1 the previous ones move to FILE.1 ... FILE.(N-1) first. Read back
 // only after the HDF5 signature, the layout, the scene and the checksum
 // match; otherwise refused with a one-line UserError.
 #pragma once
@@ -36,8 +38,13 @@ struct Checkpoint {
 // (chained from rank to rank), so a checkpoint is the same file whatever the
 // number of ranks that wrote it. cell_axes: the model's (the order of the
 // sums; a restart keeps it).
+// keep: checkpoints kept (path, path.1, ..., path.(keep-1), newest first).
 PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
-                                const std::string &scene, double t, PetscInt step, double dt);
+                                const std::string &scene, const std::string &options, int keep, double t, PetscInt step, double dt);
+
+// The options attribute of a checkpoint ("" if it has none or cannot be
+// read: read_checkpoint says what is wrong with it).
+std::string read_checkpoint_options(const std::string &path);
 
 // Reads and verifies a checkpoint; throws UserError naming -csph_restart on
 // anything wrong (missing, not HDF5, truncated, wrong layout or scene, bad checksum).

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "app/errors.hpp"
+#include "errors.hpp"
 #include "neighbours/pair_list.hpp"
 
 namespace csph {

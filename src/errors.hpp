@@ -18,4 +18,12 @@ public:
   explicit RunStopped(const std::string &what) : std::runtime_error(what) {}
 };
 
+// A run ended by SIGTERM / SIGINT after the step in progress (the
+// checkpoint and the output of that step written). Exit status 128 + signal.
+class Interrupted : public std::runtime_error {
+public:
+  Interrupted(const std::string &what, int signal) : std::runtime_error(what), signal(signal) {}
+  int signal;
+};
+
 } // namespace csph

@@ -1,0 +1,144 @@
+#include "app/materials.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "app/option_readers.hpp"
+#include "errors.hpp"
+
+namespace csph {
+
+namespace {
+
+std::string option_name(const std::string &name, const char *key) { return "-csph_material_" + name + "_" + key; }
+
+// A material option: the command line / scene first, then the materials file.
+PetscErrorCode material_real(PetscOptions file, const std::string &name, const char *key, double *value, PetscBool *found)
+{
+  PetscFunctionBeginUser;
+  const std::string opt = option_name(name, key);
+  PetscReal v = *value;
+  PetscCall(check_number(NULL, opt, Number::real));
+  PetscCall(PetscOptionsGetReal(NULL, NULL, opt.c_str(), &v, found));
+  if (!*found && file) PetscCall(check_number(file, opt, Number::real));
+  if (!*found && file) PetscCall(PetscOptionsGetReal(file, NULL, opt.c_str(), &v, found));
+  *value = v;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode material_string(PetscOptions file, const std::string &name, const char *key, std::string *value, PetscBool *found)
+{
+  PetscFunctionBeginUser;
+  const std::string opt = option_name(name, key);
+  char buf[PETSC_MAX_PATH_LEN] = "";
+  PetscCall(PetscOptionsGetString(NULL, NULL, opt.c_str(), buf, sizeof buf, found));
+  if (!*found && file) PetscCall(PetscOptionsGetString(file, NULL, opt.c_str(), buf, sizeof buf, found));
+  if (*found) *value = buf;
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+const std::vector<std::string> &material_keys()
+{
+  static const std::vector<std::string> keys = {"eos", "gamma", "rho0", "c0", "s", "gamma0", "shear_modulus", "yield", "spall"};
+  return keys;
+}
+
+PetscErrorCode read_material(PetscOptions file, const std::string &name, const std::string &used_by, double gas_gamma, Material *m,
+                             double *rho0)
+{
+  PetscFunctionBeginUser;
+  m->name = name;
+  *rho0 = 0.0;
+  if (name == "gas") { // the built-in ideal gas, gamma from -csph_gamma
+    m->eos = EosKind::ideal_gas;
+    m->gas.gamma = gas_gamma;
+    PetscFunctionReturn(0);
+  }
+  std::string eos;
+  PetscBool found;
+  PetscCall(material_string(file, name, "eos", &eos, &found));
+  if (!found)
+    throw UserError(used_by + ": unknown material '" + name + "' (no -csph_material_" + name +
+                    "_eos; the built-in materials are gas and those of -csph_materials_file, e.g. copper, aluminum, tungsten, steel)");
+  require_choice(option_name(name, "eos"), eos, {"ideal_gas", "mie_gruneisen"});
+  if (eos == "ideal_gas") {
+    m->eos = EosKind::ideal_gas;
+    m->gas.gamma = gas_gamma;
+    PetscCall(material_real(file, name, "gamma", &m->gas.gamma, &found));
+    require(m->gas.gamma > 1.0 && std::isfinite(m->gas.gamma), option_name(name, "gamma"), "finite and > 1", m->gas.gamma);
+    PetscCall(material_real(file, name, "rho0", rho0, &found)); // a gas's reference density: only for the body check
+    require(!found || (*rho0 > 0 && std::isfinite(*rho0)), option_name(name, "rho0"), "finite and > 0", *rho0);
+  } else {
+    m->eos = EosKind::mie_gruneisen;
+    const char *keys[] = {"rho0", "c0", "s", "gamma0"};
+    double *vals[] = {&m->mg.rho0, &m->mg.c0, &m->mg.s, &m->mg.gamma0};
+    for (int k = 0; k < 4; ++k) {
+      PetscCall(material_real(file, name, keys[k], vals[k], &found));
+      if (!found) throw UserError(option_name(name, keys[k]) + ": missing for the Mie-Gruneisen material '" + name + "'");
+    }
+    require(m->mg.rho0 > 0 && std::isfinite(m->mg.rho0), option_name(name, "rho0"), "finite and > 0", m->mg.rho0);
+    require(m->mg.c0 > 0 && std::isfinite(m->mg.c0), option_name(name, "c0"), "finite and > 0", m->mg.c0);
+    // Us = c0 + s up: s >= 0 (the shock speed grows with the jump); Grueneisen gamma0 >= 0.
+    require(m->mg.s >= 0 && std::isfinite(m->mg.s), option_name(name, "s"), "finite and >= 0", m->mg.s);
+    require(m->mg.gamma0 >= 0 && std::isfinite(m->mg.gamma0), option_name(name, "gamma0"), "finite and >= 0", m->mg.gamma0);
+    *rho0 = m->mg.rho0;
+  }
+  PetscCall(material_real(file, name, "shear_modulus", &m->shear_modulus, &found));
+  PetscCall(material_real(file, name, "yield", &m->yield, &found));
+  PetscCall(material_real(file, name, "spall", &m->spall_pressure, &found));
+  require(m->shear_modulus >= 0 && std::isfinite(m->shear_modulus), option_name(name, "shear_modulus"), "finite and >= 0", m->shear_modulus);
+  require(m->yield >= 0 && std::isfinite(m->yield), option_name(name, "yield"), "finite and >= 0", m->yield);
+  require(m->spall_pressure <= 0 && std::isfinite(m->spall_pressure), option_name(name, "spall"), "finite and <= 0 (a tension limit)",
+          m->spall_pressure);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode check_material_keys(PetscOptions db, const std::string &where)
+{
+  PetscFunctionBeginUser;
+  PetscInt n = 0;
+  char **names = NULL, **values = NULL;
+  PetscCall(PetscOptionsLeftGet(db, &n, &names, &values));
+  std::vector<std::string> bad;
+  const std::string prefix = "csph_material_";
+  for (PetscInt i = 0; i < n; ++i) {
+    std::string name = names[i];
+    if (!name.empty() && name[0] == '-') name.erase(0, 1);
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size()); // NAME_KEY; NAME may hold '_' (noh_gas), so may KEY
+    bool known = false;
+    for (const std::string &key : material_keys())
+      known |= rest.size() > key.size() + 1 && rest.compare(rest.size() - key.size() - 1, std::string::npos, "_" + key) == 0;
+    if (!known) bad.push_back("-" + name);
+  }
+  PetscCall(PetscOptionsLeftRestore(db, &n, &names, &values));
+  if (!bad.empty())
+    throw UserError(join(bad) + where + ": unknown material key" + (bad.size() > 1 ? "s" : "") + " (the keys of -csph_material_NAME_KEY: " +
+                    join(material_keys()) + ")");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode material_help(MPI_Comm comm, const std::string &materials_file)
+{
+  PetscFunctionBeginUser;
+  const char *lines[][2] = {
+    {"eos", "<mie_gruneisen | ideal_gas>: equation of state (required; the built-in 'gas' needs none)"},
+    {"gamma", "<-csph_gamma>: ratio of specific heats (ideal_gas; finite, > 1)"},
+    {"rho0", "<required>: reference density (g/cm^3; finite, > 0); a body whose density differs by more than 5% is warned about"},
+    {"c0", "<required>: Hugoniot Us = c0 + s up, bulk sound speed (cm/us; mie_gruneisen; finite, > 0)"},
+    {"s", "<required>: Hugoniot slope (mie_gruneisen; finite, >= 0)"},
+    {"gamma0", "<required>: Grueneisen coefficient (mie_gruneisen; finite, >= 0)"},
+    {"shear_modulus", "<0>: shear modulus (Mbar; finite, >= 0; 0: no strength, a fluid)"},
+    {"yield", "<0>: von Mises yield stress Y0 (Mbar; finite, >= 0)"},
+    {"spall", "<0>: most negative pressure carried (Mbar; finite, <= 0; 0: no limit)"},
+  };
+  PetscCall((*PetscHelpPrintf)(comm, "----------------------------------------\ncsph materials (-csph_material_NAME_KEY; "
+                                     "bodies name them by -csph_bodyK_material NAME; defined in %s or on the command line):\n",
+                               materials_file.c_str()));
+  for (const auto &l : lines) PetscCall((*PetscHelpPrintf)(comm, "  -csph_material_NAME_%s %s\n", l[0], l[1]));
+  PetscFunctionReturn(0);
+}
+
+} // namespace csph
