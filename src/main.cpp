@@ -42,32 +42,40 @@ namespace {
 std::vector<std::string> options_files;
 
 // -help: every csph option with its default (read_config lists them), then
-// PETSc's time-stepping options; no scene needed, nothing computed.
+// the PETSc TS options csph takes. PETSc's own TS listing is not shown: it
+// comes with ~400 lines of SNES/KSP/PC options, which do not apply to the
+// explicit schemes, and an uninitialised default (-ts_time_span).
 PetscErrorCode help_only(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
-  PetscCall((*PetscHelpPrintf)(comm, "----------------------------------------\n"
-                                     "csph: the PETSc options below are PETSc's TS (time stepping) options; csph takes the explicit schemes\n"
-                                     "  -ts_type euler|rk|ssp, -ts_rk_type, -ts_ssp_type, -ts_adapt_type none|basic, -ts_max_time, -ts_dt,\n"
-                                     "  -ts_max_steps, -ts_monitor, -ts_monitor_frequency N (also for the -csph_monitor_* monitors).\n"
-                                     "  The SNES, KSP and PC (nonlinear and linear solver) options listed with them do not apply.\n"));
-  TS ts;
-  PetscCall(TSCreate(comm, &ts));
-  PetscCall(TSSetProblemType(ts, TS_NONLINEAR));
-  PetscCall(TSSetType(ts, TSRK));
-  PetscCall(TSSetFromOptions(ts));
-  PetscCall(TSDestroy(&ts));
+  PetscOptionsBegin(comm, NULL, "csph time scheme: the PETSc TS options csph takes (explicit schemes only; the SNES, KSP and PC options do not apply)", "TS");
+  char buf[64];
+  PetscReal x;
+  PetscInt k;
+  PetscBool flag;
+  PetscCall(PetscOptionsString("-ts_type", "Scheme: euler, rk or ssp", "TSSetType", "rk", buf, sizeof buf, NULL));
+  PetscCall(PetscOptionsString("-ts_rk_type", "RK scheme: 1fe 2a 2b 3 3bs 4 5f 5dp 5bs 6vr 7vr 8vr", "TSRKSetType", "2a", buf, sizeof buf, NULL));
+  PetscCall(PetscOptionsString("-ts_ssp_type", "SSP scheme: rks2 rks3 rk104", "TSSSPSetType", "rks2", buf, sizeof buf, NULL));
+  PetscCall(PetscOptionsString("-ts_adapt_type", "Step control: none (the CFL step) or basic (error control under the CFL limit)", "TSAdaptSetType", "none", buf, sizeof buf, NULL));
+  PetscCall(PetscOptionsReal("-ts_rtol", "Relative tolerance of the error control", "TSSetTolerances", 1e-4, &x, NULL));
+  PetscCall(PetscOptionsReal("-ts_atol", "Absolute tolerance of the error control", "TSSetTolerances", 1e-4, &x, NULL));
+  PetscCall(PetscOptionsReal("-ts_max_time", "Final time (us)", "TSSetMaxTime", 1.0, &x, NULL));
+  PetscCall(PetscOptionsReal("-ts_dt", "First step / the fixed step with -csph_cfl 0 (us)", "TSSetTimeStep", 1e-3, &x, NULL));
+  PetscCall(PetscOptionsInt("-ts_max_steps", "Largest number of steps", "TSSetMaxSteps", PETSC_MAX_INT - 1, &k, NULL));
+  PetscCall(PetscOptionsName("-ts_monitor", "PETSc's line per step (step, dt, t)", "TSMonitorSet", &flag));
+  PetscCall(PetscOptionsInt("-ts_monitor_frequency", "Steps between monitor lines (also for the -csph_monitor_* monitors)", "TSMonitorSet", 1, &k, NULL));
+  PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
 
 // A restart takes the options of the run that wrote the checkpoint.
-PetscErrorCode restore_run_options(MPI_Comm comm)
+PetscErrorCode restore_run_options(std::vector<std::string> *warnings, int *restored)
 {
   PetscFunctionBeginUser;
   char path[PETSC_MAX_PATH_LEN] = "";
   PetscBool set = PETSC_FALSE;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-csph_restart", path, sizeof path, &set));
-  if (set && *path) PetscCall(csph::restore_options(comm, path, csph::read_checkpoint_options(path)));
+  if (set && *path) PetscCall(csph::restore_options(path, csph::read_checkpoint_options(path), warnings, restored));
   PetscFunctionReturn(0);
 }
 
@@ -77,7 +85,9 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscBool help = PETSC_FALSE;
   PetscCall(PetscOptionsHasHelp(NULL, &help));
   if (!help) PetscCall(csph::require_scene());
-  if (!help) PetscCall(restore_run_options(comm));
+  std::vector<std::string> restart_warnings;
+  int restored = 0;
+  if (!help) PetscCall(restore_run_options(&restart_warnings, &restored));
   csph::RunConfig cfg;
   PetscCall(csph::read_config(comm, &cfg));
   if (help) PetscFunctionReturn(help_only(comm));
@@ -95,6 +105,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
     PetscCall(csph::read_checkpoint(PETSC_COMM_SELF, cfg.out.restart, cfg.layout.signature(), cfg.scene, &ck));
     init.constants = ck.constants;
     init.state = ck.state;
+    for (const std::string &w : restart_warnings) PetscCall(PetscFPrintf(comm, PETSC_STDERR, "csph: warning: %s\n", w.c_str()));
   } else {
     init = csph::make_particles(cfg.bodies, cfg.layout, cfg.physics.h, cfg.material_names(), cfg.physics);
   }
@@ -151,7 +162,8 @@ PetscErrorCode run_csph(MPI_Comm comm)
                             csph::kernel::ring_table().measured_max_relative_error()));
   }
   if (restart)
-    PetscCall(PetscPrintf(comm, "csph: restart from %s at t = %g, step %d\n", cfg.out.restart.c_str(), restart_time, (int)restart_step));
+    PetscCall(PetscPrintf(comm, "csph: restart from %s at t = %g, step %d (%d options from the checkpoint)\n", cfg.out.restart.c_str(),
+                          restart_time, (int)restart_step, restored));
   csph::interrupt::install();
   PetscCall(integrator.run());
   PetscInt steps;

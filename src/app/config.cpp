@@ -112,9 +112,11 @@ PetscErrorCode check_unknown_options(PetscInt nbodies)
     if (!name.empty() && name[0] == '-') name.erase(0, 1);
     if (name.rfind("csph_", 0) != 0 || name.rfind("csph_material_", 0) == 0) continue;
     int body = -1;
-    if (std::sscanf(name.c_str(), "csph_body%d_", &body) == 1 && body >= nbodies && surplus.empty())
-      surplus = "-" + name + ": there is no body " + std::to_string(body) + " (-csph_bodies is " + std::to_string(nbodies) + ")";
-    else unknown.push_back("-" + name);
+    if (std::sscanf(name.c_str(), "csph_body%d_", &body) == 1 && body >= nbodies) {
+      if (surplus.empty()) surplus = "-" + name + ": there is no body " + std::to_string(body) + " (-csph_bodies is " + std::to_string(nbodies) + ")";
+    } else {
+      unknown.push_back("-" + name);
+    }
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   if (!unknown.empty())
@@ -266,8 +268,9 @@ void validate_output(RunConfig *cfg, const Choices &c)
 // --- Materials ----------------------------------------------------------------------------------
 
 // The material table: the distinct materials of the bodies, in order of
-// first use. A body far from its material's reference density is warned
-// about (such a run tends to die later with a negative internal energy).
+// first use. A body more than 2% from its material's reference density is
+// warned about (such a run tends to die later with a negative internal
+// energy; at rest with e = 0 it is not in equilibrium).
 PetscErrorCode read_material_table(MPI_Comm comm, RunConfig *cfg, const Choices &c)
 {
   PetscFunctionBeginUser;
@@ -295,9 +298,9 @@ PetscErrorCode read_material_table(MPI_Comm comm, RunConfig *cfg, const Choices 
       cfg->materials.push_back(m);
       rho0.push_back(r0);
     }
-    if (rho0[index] > 0 && std::abs(B.density / rho0[index] - 1.0) > 0.05)
+    if (rho0[index] > 0 && std::abs(B.density / rho0[index] - 1.0) > 0.02)
       PetscCall(PetscFPrintf(comm, PETSC_STDERR,
-                             "csph: warning: -csph_body%d_density %g differs from the reference density rho0 = %g of its material %s by %.0f%% "
+                             "csph: warning: -csph_body%d_density %g differs from the reference density rho0 = %g of its material %s by %.1f%% "
                              "(a state far from it may fail, e.g. with a negative internal energy)\n",
                              (int)k, B.density, rho0[index], B.material.c_str(), 100.0 * std::abs(B.density / rho0[index] - 1.0)));
   }

@@ -126,7 +126,7 @@ PetscErrorCode material_help(MPI_Comm comm, const std::string &materials_file)
   const char *lines[][2] = {
     {"eos", "<mie_gruneisen | ideal_gas>: equation of state (required; the built-in 'gas' needs none)"},
     {"gamma", "<-csph_gamma>: ratio of specific heats (ideal_gas; finite, > 1)"},
-    {"rho0", "<required>: reference density (g/cm^3; finite, > 0); a body whose density differs by more than 5% is warned about"},
+    {"rho0", "<required>: reference density (g/cm^3; finite, > 0); a body whose density differs by more than 2% is warned about"},
     {"c0", "<required>: Hugoniot Us = c0 + s up, bulk sound speed (cm/us; mie_gruneisen; finite, > 0)"},
     {"s", "<required>: Hugoniot slope (mie_gruneisen; finite, >= 0)"},
     {"gamma0", "<required>: Grueneisen coefficient (mie_gruneisen; finite, >= 0)"},

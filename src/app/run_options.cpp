@@ -93,36 +93,42 @@ PetscErrorCode check_unused_options(MPI_Comm comm, const std::string &mode)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode restore_options(MPI_Comm comm, const std::string &checkpoint, const std::string &stored)
+PetscErrorCode restore_options(const std::string &checkpoint, const std::string &stored, std::vector<std::string> *warnings, int *restored)
 {
   PetscFunctionBeginUser;
-  int restored = 0;
-  for (const auto &[name, value] : parse_options(stored)) {
+  *restored = 0;
+  if (stored.empty()) PetscFunctionReturn(0); // a checkpoint without options (or unreadable: read_checkpoint says why)
+  const std::vector<std::pair<std::string, std::string>> before = parse_options(stored);
+  for (const auto &[name, value] : before) { // another scene's checkpoint: read_checkpoint refuses it
+    char scene[PETSC_MAX_PATH_LEN] = "";
+    PetscBool set = PETSC_FALSE;
+    if (name == "-csph_scene") PetscCall(PetscOptionsGetString(NULL, NULL, "-csph_scene", scene, sizeof scene, &set));
+    if (set && value != scene) PetscFunctionReturn(0);
+  }
+  for (const auto &[name, value] : before) {
     if (name == "-csph_restart" || name == "-options_file" || starts_with_any(name, {"-help"})) continue;
     char buf[PETSC_MAX_PATH_LEN] = "";
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsGetString(NULL, NULL, name.c_str(), buf, sizeof buf, &set));
     if (!set) {
       PetscCall(PetscOptionsSetValue(NULL, name.c_str(), value.empty() ? NULL : value.c_str()));
-      ++restored;
+      ++*restored;
     } else if (!run_control(name) && !same_value(buf, value)) {
-      PetscCall(PetscFPrintf(comm, PETSC_STDERR, "csph: warning: %s %s differs from the %s %s of the run that wrote %s: the continuation is not that run\n",
-                             name.c_str(), buf, name.c_str(), value.empty() ? "(flag)" : value.c_str(), checkpoint.c_str()));
+      warnings->push_back(name + " " + buf + " differs from the " + name + " " + (value.empty() ? "(flag)" : value) + " of the run that wrote " +
+                          checkpoint + ": the continuation is not that run");
     }
   }
   // A physics option given now that the checkpoint's run left at its default.
-  const std::vector<std::pair<std::string, std::string>> before = parse_options(stored);
   char *all = NULL;
   PetscCall(PetscOptionsGetAll(NULL, &all));
   for (const auto &[name, value] : parse_options(all ? all : "")) {
     bool known = false;
     for (const auto &b : before) known |= b.first == name;
     if (!known && !run_control(name) && name != "-options_file" && (name.rfind("-csph_", 0) == 0 || name.rfind("-ts_", 0) == 0))
-      PetscCall(PetscFPrintf(comm, PETSC_STDERR, "csph: warning: %s %s was not set in the run that wrote %s (its default applied): the continuation is not that run\n",
-                             name.c_str(), value.c_str(), checkpoint.c_str()));
+      warnings->push_back(name + " " + value + " was not set in the run that wrote " + checkpoint +
+                          " (its default applied): the continuation is not that run");
   }
   PetscCall(PetscFree(all));
-  PetscCall(PetscInfo(NULL, "%d options restored from %s\n", restored, checkpoint.c_str()));
   PetscFunctionReturn(0);
 }
 

@@ -3,6 +3,7 @@
 // restart takes the options its checkpoint was written with.
 #pragma once
 #include <string>
+#include <vector>
 
 #include <petscsys.h>
 
@@ -19,10 +20,12 @@ PetscErrorCode require_scene();
 PetscErrorCode check_unused_options(MPI_Comm comm, const std::string &mode);
 
 // A restart: the options stored in the checkpoint (text as PetscOptionsGetAll
-// writes it) enter the database unless given again; one warning line for
+// writes it) enter the database unless given again; *warnings: one line for
 // each physics, resolution or step option that differs from the
-// checkpoint's. Run-control options (output names, monitors, threads, the
-// final time) may differ silently.
-PetscErrorCode restore_options(MPI_Comm comm, const std::string &checkpoint, const std::string &stored);
+// checkpoint's (shown once the checkpoint has been verified). Run-control
+// options (output names, monitors, threads, the final time) may differ
+// silently. *restored: the options taken from the checkpoint.
+PetscErrorCode restore_options(const std::string &checkpoint, const std::string &stored, std::vector<std::string> *warnings,
+                               int *restored);
 
 } // namespace csph

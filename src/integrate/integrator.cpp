@@ -353,11 +353,9 @@ PetscErrorCode Integrator::print_progress(PetscViewer viewer, PetscInt step, dou
 {
   PetscFunctionBeginUser;
   progress_.record(step, t);
-  PetscReal dt;
-  PetscCall(TSGetTimeStep(ts_, &dt));
   const bool taken = step > 0 && record_.step == step - 1; // the step just taken, and what bounded it
-  const char *bound = cfg_.step.courant == 0 ? "fixed -ts_dt" : taken ? record_.bound : "next step";
-  const std::string line = progress_.line(taken ? t - record_.t : (double)dt, bound) + "\n";
+  const char *bound = !taken ? "no step yet" : cfg_.step.courant == 0 ? "fixed -ts_dt" : record_.bound;
+  const std::string line = progress_.line(taken ? t - record_.t : 0.0, bound) + "\n";
   if (viewer) PetscCall(PetscViewerASCIIPrintf(viewer, "%s", line.c_str()));
   else PetscCall(PetscPrintf(comm_, "%s", line.c_str()));
   progress_.mark_printed();

@@ -51,9 +51,10 @@ std::string Progress::line(double dt, const char *bound) const
   const double wall = last_.wall - old.wall, simulated = last_.t - old.t;
   const double eta = simulated > 0 ? (t_final_ - last_.t) * wall / simulated : NAN;
   const double rate = wall > 0 ? double(particles_) * double(last_.step - old.step) / wall : 0.0;
-  char buf[320];
-  std::snprintf(buf, sizeof buf, "csph: step %d  t %.6g (%.1f%%)  dt %.3e (%s)  wall %s  ETA %s  %.3g particle-steps/s", (int)last_.step,
-                last_.t, t_final_ > 0 ? 100.0 * last_.t / t_final_ : 100.0, dt, bound, duration(elapsed()).c_str(),
+  char buf[320], step[64] = "-";
+  if (dt > 0) std::snprintf(step, sizeof step, "%.3e", dt);
+  std::snprintf(buf, sizeof buf, "csph: step %d  t %.6g (%.1f%%)  dt %s (%s)  wall %s  ETA %s  %.3g particle-steps/s", (int)last_.step,
+                last_.t, t_final_ > 0 ? 100.0 * last_.t / t_final_ : 100.0, step, bound, duration(elapsed()).c_str(),
                 last_.t >= t_final_ ? "0 s" : duration(eta).c_str(), rate);
   return buf;
 }

@@ -203,6 +203,20 @@ for opt, values in choices:
 case("csph_geometry_no_value", CYL + ["-csph_geometry"], "-csph_geometry")
 case("unknown_option", CYL + ["-csph_hh", 2], "-csph_hh")
 case("unknown_body_option", CYL + ["-csph_body0_radiu", 50], "-csph_body0_radiu")
+# A typo in a scene file: the option it misspells is missing too (radius 0), but the
+# unknown name is what is reported, before any value is validated.
+typo_scene = write(path("typo_scene.opts"), open(csph_run.options("noh-cylindrical-1d")).read()
+                   .replace("-csph_body0_radius", "-csph_body0_raduis"))
+case("scene_file_typo", ["-options_file", typo_scene, "-ts_max_time", 0.5], ["-csph_body0_raduis", "unknown option"],
+     guards=[typo_scene])
+case("surplus_body_option", CYL + ["-csph_body1_radius", 3], ["-csph_body1_radius", "no body 1"])
+case("two_unknown_options", CYL + ["-csph_hh", 2, "-csph_alpah", 1], ["-csph_hh", "-csph_alpah"])
+# PETSc options no one reads (misspelt): refused at start-up, all in one line.
+case("petsc_option_typo", CYL + ["-ts_tpye", "rk"], ["-ts_tpye", "-csph_unused_options"])
+case("petsc_options_typos", CYL + ["-ts_tpye", "rk", "-ts_rk_tpye", "3"], ["-ts_tpye", "-ts_rk_tpye"])
+case("unused_options_bad_mode", CYL + ["-csph_unused_options", "maybe"], ["-csph_unused_options", "maybe"])
+case("checkpoint_keep_0", CYL + ["-csph_checkpoint_keep", 0], "-csph_checkpoint_keep")
+case("progress_interval_negative", CYL + ["-csph_progress_interval", -1], "-csph_progress_interval")
 
 # --- Options files -------------------------------------------------------------------------
 case("options_file_missing", ["-options_file", "/nonexistent.opts"], ["-options_file", "/nonexistent.opts"])
@@ -210,6 +224,11 @@ case("options_file_directory", ["-options_file", W], ["-options_file", W])
 case("options_file_no_name", CYL + ["-options_file"], "-options_file")
 nested = write(path("nested.opts"), "-options_file /nonexistent_nested.opts\n")
 case("options_file_nested_missing", ["-options_file", nested], "/nonexistent_nested.opts")
+# Syntax PETSc cannot read: one line naming the file and the line, not PETSc's trace.
+for tag, text in (("equals", "-csph_h = 5"), ("no_dash", "csph_h 5"), ("two_options", "-csph_h 5 -csph_alpha 1"),
+                  ("two_names", "-csph_h -csph_alpha")):
+    bad = write(path("syntax_%s.opts" % tag), "# a comment\n\n" + text + "\n")
+    case("options_file_syntax_" + tag, CYL + ["-options_file", bad], [bad + " line 3", "-options_file"], guards=[bad])
 scene_copy = path("scene_copy.opts")
 shutil.copy(csph_run.options("noh-cylindrical-1d"), scene_copy)
 case("checkpoint_is_the_options_file", ["-options_file", scene_copy, "-ts_max_time", 0.5, "-csph_checkpoint", scene_copy],
@@ -245,6 +264,15 @@ case("material_missing_c0", RZ + COPPER + ["-csph_materials_file", nokey], "-csp
 badeos = write(path("bad_eos.opts"), "-csph_material_copper_eos tillotson\n")
 case("material_unknown_eos", RZ + COPPER + ["-csph_materials_file", badeos], ["-csph_material_copper_eos", "tillotson"])
 case("material_rho0_negative", RZ + COPPER + ["-csph_material_copper_rho0", -1], "-csph_material_copper_rho0")
+case("material_c0_negative", RZ + COPPER + ["-csph_material_copper_c0", -1], "-csph_material_copper_c0")
+case("material_s_negative", RZ + COPPER + ["-csph_material_copper_s", -1], "-csph_material_copper_s")
+case("material_gamma0_nan", RZ + COPPER + ["-csph_material_copper_gamma0", "nan"], "-csph_material_copper_gamma0")
+case("material_yield_inf", RZ + COPPER + ["-csph_material_copper_yield", "inf"], "-csph_material_copper_yield")
+case("material_key_typo", RZ + COPPER + ["-csph_material_copper_yeild", 1], ["-csph_material_copper_yeild", "material key"])
+case("material_key_typo_unused_material", RZ + ["-csph_material_lead_yeild", 1], ["-csph_material_lead_yeild", "material key"])
+typo_materials = write(path("typo_materials.opts"), copper.replace("-csph_material_copper_yield", "-csph_material_copper_yeild"))
+case("material_key_typo_in_file", RZ + COPPER + ["-csph_materials_file", typo_materials],
+     ["-csph_material_copper_yeild", typo_materials], guards=[typo_materials])
 case("material_spall_positive", RZ + COPPER + ["-csph_material_copper_spall", 0.1], "-csph_material_copper_spall")
 case("material_gas_gamma_one", RZ + ["-csph_body0_material", "noh_gas", "-csph_material_noh_gas_gamma", 1],
      "-csph_material_noh_gas_gamma")
