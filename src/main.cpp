@@ -170,10 +170,12 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscReal t;
   PetscCall(TSGetStepNumber(integrator.ts(), &steps));
   PetscCall(TSGetTime(integrator.ts(), &t));
-  // The steps and the wall time of this process (after a restart: since the restart).
-  PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps (%d in this run), %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s\n",
-                        (double)t, (int)steps, (int)(steps - restart_step), integrator.rhs_evaluations(), integrator.progress().elapsed(),
-                        integrator.progress().mean_rate(), cfg.out.output.c_str()));
+  // The wall time and the rate of this process (after a restart: since the restart).
+  std::string since;
+  if (restart) since = " (restarted at step " + std::to_string(restart_step) + ": " + std::to_string(steps - restart_step) + " steps in this run)";
+  PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps, %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s%s\n",
+                        (double)t, (int)steps, integrator.rhs_evaluations(), integrator.progress().elapsed(),
+                        integrator.progress().mean_rate(), cfg.out.output.c_str(), since.c_str()));
   if (ranks > 1) {
     std::string held;
     PetscCall(integrator.distribution().summary(&held));

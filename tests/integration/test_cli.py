@@ -131,8 +131,8 @@ C.check(code == 0 and re.search(r"restart from .*ck.h5 at t = 1\.?, step \d+ \(\
 ka, a = last_snapshot(path("full.h5"))
 kb, b = last_snapshot(path("split.h5"))
 C.check(ka == kb and a == b, "its final snapshot %s is bitwise the uninterrupted run's (%d datasets)" % (kb, len(b)))
-m = re.search(r"after (\d+) steps \((\d+) in this run\).* ([\d.e+]+) particle-steps/s", out)
-C.check(m and int(m.group(2)) < int(m.group(1)) and float(m.group(3)) < 1e7,
+m = re.search(r"after (\d+) steps, .* ([\d.e+]+) particle-steps/s; .*\(restarted at step \d+: (\d+) steps in this run\)", out)
+C.check(m and int(m.group(3)) < int(m.group(1)) and float(m.group(2)) < 1e7,
         "the rate counts from the restart: %s" % (m.group(0) if m else out.strip().splitlines()[-1]))
 code, out, err, _ = run(["-csph_restart", path("full_ck.h5"), "-ts_max_time", 1.1, "-csph_alpha", 2, "-csph_output",
                          path("other.h5"), "-csph_checkpoint", path("other_ck.h5")])
