@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "app/errors.hpp"
+#include "errors.hpp"
 #include "neighbours/cell_grid.hpp"
 
 namespace csph {
