@@ -26,6 +26,19 @@ list(REMOVE_ITEM CSPH_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
 
 add_library(csph_core STATIC ${CSPH_SOURCES})
 target_include_directories(csph_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+
+# The version written into every output file: `git describe` of the source at
+# build time (cmake/csph_version.cmake; -DCSPH_VERSION=TEXT is the fallback
+# outside a git checkout).
+set(CSPH_VERSION "" CACHE STRING "Version text when the source is not a git checkout")
+set(CSPH_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/csph_version.h)
+add_custom_target(csph_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DOUT=${CSPH_VERSION_HEADER} -DFALLBACK=${CSPH_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/csph_version.cmake
+  BYPRODUCTS ${CSPH_VERSION_HEADER}
+  COMMENT "csph version (git describe)" VERBATIM)
+add_dependencies(csph_core csph_version)
+target_include_directories(csph_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(csph_core PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_CXX
                       Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX)
 target_compile_options(csph_core PRIVATE -Wall -Wextra)

@@ -46,7 +46,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import study  # noqa: E402
+import study_common  # noqa: E402
 
 MARKERS = ["v", "o", "s", "D", "^", "P", "X", "*", "h", "<", ">", "p"]
 SCHEME_ORDER = ["euler", "rk-1fe", "rk-2a", "rk-2b", "rk-3", "rk-3bs", "rk-4", "rk-5f",
@@ -83,7 +83,7 @@ def pareto_front(points):
 
 
 def scene_defaults(scene):
-    return study.SCENES.get(scene, {"ppp": math.nan})
+    return study_common.SCENES.get(scene, {"ppp": math.nan})
 
 
 def is_baseline(row):
@@ -266,7 +266,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     out = args.out or os.path.dirname(os.path.abspath(args.csv))
     os.makedirs(out, exist_ok=True)
-    rows = study.read_csv(args.csv)
+    rows = study_common.read_csv(args.csv)
     for r in rows:
         r["work"] = str(num(r.get("rhs")) * num(r.get("n_particles")))
     if not rows:

@@ -61,10 +61,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.normpath(os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
-SCENES = {
-    "noh1d": {"opts": "noh-cylindrical-1d.opts", "nu": 2, "ppp": 2, "h": 2.0},
-    "nohrz": {"opts": "noh-spherical-rz.opts", "nu": 3, "ppp": 1, "h": 1.4},
-}
+from study_common import SCENES, read_csv  # noqa: E402,F401  (study.SCENES, study.read_csv)
 
 #: Run parameters and their defaults (None = the scene's own value).
 DEFAULTS = {
@@ -381,19 +378,6 @@ def repair_csv(path):
         cut = data.rfind(b"\n") + 1
         f.seek(cut)
         f.truncate()
-
-
-def read_csv(path):
-    """Rows of a study CSV (dicts of strings), the last row of each key kept,
-    in first-seen order.  Missing file -> []."""
-    if not os.path.exists(path):
-        return []
-    rows = {}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            if row.get("key") and None not in row and all(v is not None for v in row.values()):
-                rows[row["key"]] = row
-    return list(rows.values())
 
 
 class CsvAppender:

@@ -23,6 +23,7 @@ static const char help[] =
 
 #include "app/config.hpp"
 #include "app/errors.hpp"
+#include "app/version.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
 #include "kernel/ring_bessel.hpp"
@@ -164,7 +165,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   }
   std::string names;
   for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
-  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names};
+  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names, cfg.material_parameters(), csph::csph_version()};
   if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step));
   else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
 
@@ -190,6 +191,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscReal t;
   PetscCall(TSGetStepNumber(integrator.ts(), &steps));
   PetscCall(TSGetTime(integrator.ts(), &t));
+  PetscCall(integrator.writer().write_run_summary(wall, steps, t));
   PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps, %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s\n",
                         (double)t, (int)steps, integrator.rhs_evaluations(), wall,
                         wall > 0 ? double(integrator.total_particles()) * steps / wall : 0.0, cfg.out.output.c_str()));

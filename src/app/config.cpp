@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -213,6 +214,31 @@ std::vector<std::string> RunConfig::material_names() const
   std::vector<std::string> names;
   for (const auto &m : materials) names.push_back(m.name);
   return names;
+}
+
+std::string RunConfig::material_parameters() const
+{
+  std::string text;
+  auto put = [&text](const char *key, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %s=%.17g", key, v);
+    text += buf;
+  };
+  for (const Material &m : materials) {
+    text += m.name + ": eos=" + (m.eos == EosKind::ideal_gas ? "ideal_gas" : "mie_gruneisen");
+    if (m.eos == EosKind::ideal_gas) put("gamma", m.gas.gamma);
+    else {
+      put("rho0", m.mg.rho0);
+      put("c0", m.mg.c0);
+      put("s", m.mg.s);
+      put("gamma0", m.mg.gamma0);
+    }
+    put("shear_modulus", m.shear_modulus);
+    put("yield", m.yield);
+    put("spall", m.spall_pressure);
+    text += "\n";
+  }
+  return text;
 }
 
 PetscErrorCode validate_ts_options()

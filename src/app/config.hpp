@@ -41,6 +41,10 @@ struct RunConfig {
   int threads = 0;                 // -csph_threads (0: all cores / OMP_NUM_THREADS)
   std::string options_text;        // the options of this run, for the output file
   std::vector<std::string> material_names() const;
+  // The parameters of every material of the table, one line each:
+  // "NAME: eos=KIND KEY=VALUE ..." with the -csph_material_NAME_KEY keys
+  // (gas: gamma from -csph_gamma), units cm, g, us, Mbar.
+  std::string material_parameters() const;
 };
 
 // Reads and validates every option; throws UserError naming the offending

@@ -72,7 +72,7 @@ void SnapshotWriter::attach(MPI_Comm comm, const std::string &path, const SphMod
   path_ = path;
   geometry_ = model.layout().geometry;
   written_.clear();
-  fields_.clear();
+  fields_ = XdmfFields();
 }
 
 PetscErrorCode SnapshotWriter::create(MPI_Comm comm, const std::string &path, const SphModel &model, const OutputAttributes &attrs)
@@ -88,6 +88,8 @@ PetscErrorCode SnapshotWriter::create(MPI_Comm comm, const std::string &path, co
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "scene", PETSC_STRING, attrs.scene.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "options", PETSC_STRING, attrs.options.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "material_names", PETSC_STRING, attrs.material_names.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "materials", PETSC_STRING, attrs.materials.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "csph_version", PETSC_STRING, attrs.version.c_str()));
   PetscCall(PetscViewerDestroy(&viewer));
   PetscFunctionReturn(0);
 }
@@ -165,23 +167,25 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &
     for (int i = 0; i < n; ++i) column[i] = u[std::size_t(nf) * i + offset];
     return column.data();
   };
-  fields_.clear();
+  std::vector<std::string> &scalars = fields_.scalars;
+  scalars.clear();
+  fields_.stress = L.strength;
   const auto coords = coordinate_names(L.geometry);
   for (int d = 0; d < L.dim; ++d) {
     PetscCall(write_field(viewer, work, coords[d].c_str(), state_field(L.pos + d)));
-    fields_.push_back(coords[d]);
+    scalars.push_back(coords[d]);
   }
   for (int d = 0; d < L.dim; ++d) {
     const std::string name = "v_" + coords[d];
     PetscCall(write_field(viewer, work, name.c_str(), state_field(L.vel + d)));
-    fields_.push_back(name);
+    scalars.push_back(name);
   }
   PetscCall(write_field(viewer, work, "rho", slice.rho));
   PetscCall(write_field(viewer, work, "e", state_field(L.e)));
   PetscCall(write_field(viewer, work, "p", slice.p));
   PetscCall(write_field(viewer, work, "c", slice.c));
   PetscCall(write_field(viewer, work, "mass", slice.mass));
-  for (const char *f : {"rho", "e", "p", "c", "mass"}) fields_.push_back(f);
+  for (const char *f : {"rho", "e", "p", "c", "mass"}) scalars.push_back(f);
   if (L.strength) {
     PetscCall(write_field(viewer, work, "s_rr", state_field(L.s_rr)));
     PetscCall(write_field(viewer, work, "s_zz", state_field(L.s_zz)));
@@ -189,11 +193,12 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &
     for (int i = 0; i < n; ++i) column[i] = -(u[std::size_t(nf) * i + L.s_rr] + u[std::size_t(nf) * i + L.s_zz]);
     PetscCall(write_field(viewer, work, "s_tt", column.data()));
     PetscCall(write_field(viewer, work, "eps_p", state_field(L.eps_p)));
-    for (const char *f : {"s_rr", "s_zz", "s_rz", "s_tt", "eps_p"}) fields_.push_back(f);
+    for (const char *f : {"s_rr", "s_zz", "s_rz", "s_tt", "eps_p"}) scalars.push_back(f);
   }
   PetscCall(VecDestroy(&work));
   PetscCall(write_ints(viewer, comm_, "material", slice.material, n));
   PetscCall(write_ints(viewer, comm_, "id", slice.id, n));
+  PetscCall(write_xdmf_arrays(viewer, comm_, L, slice));
   const PetscReal time = t;
   const PetscInt stepno = step;
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &time));
@@ -208,48 +213,23 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &
   PetscFunctionReturn(0);
 }
 
-// The XDMF index: a temporal collection of polyvertex grids whose data live
-// in the HDF5 file. The 2D/1D coordinates are padded with zeros through an
-// XDMF function item, so ParaView shows r-z as x-y.
 PetscErrorCode SnapshotWriter::write_xdmf() const
 {
   PetscFunctionBeginUser;
-  PetscMPIInt rank;
-  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-  if (rank != 0) PetscFunctionReturn(0);
-  std::string xmf = path_;
-  const auto dot = xmf.rfind(".h5");
-  xmf = (dot != std::string::npos ? xmf.substr(0, dot) : xmf) + ".xmf";
-  std::string h5name = path_.substr(path_.find_last_of('/') == std::string::npos ? 0 : path_.find_last_of('/') + 1);
-  std::ofstream f(xmf);
-  f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
-    << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  const auto coords = coordinate_names(geometry_);
-  for (const Entry &e : written_) {
-    char group[64];
-    std::snprintf(group, sizeof group, "/snapshots/%08d", (int)e.step);
-    auto item = [&](const std::string &name) {
-      return "<DataItem Dimensions=\"" + std::to_string(e.n) + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
-             h5name + ":" + group + "/" + name + "</DataItem>";
-    };
-    f << "   <Grid Name=\"step" << e.step << "\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << e.t << "\"/>\n"
-      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.n << "\"/>\n"
-      << "    <Geometry GeometryType=\"X_Y_Z\">\n";
-    for (int d = 0; d < 3; ++d) {
-      if (d < (int)coords.size()) f << "     " << item(coords[d]) << "\n";
-      else
-        f << "     <DataItem ItemType=\"Function\" Function=\"0*$0\" Dimensions=\"" << e.n << "\">" << item(coords[0])
-          << "</DataItem>\n";
-    }
-    f << "    </Geometry>\n";
-    for (const std::string &name : fields_) {
-      f << "    <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Node\">" << item(name)
-        << "</Attribute>\n";
-    }
-    f << "   </Grid>\n";
-  }
-  f << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  PetscCall(write_xdmf_index(comm_, path_, written_, fields_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SnapshotWriter::write_run_summary(double wall_seconds, PetscInt steps, double t)
+{
+  PetscFunctionBeginUser;
+  PetscViewer viewer;
+  PetscCall(PetscViewerHDF5Open(comm_, path_.c_str(), FILE_MODE_APPEND, &viewer));
+  const PetscReal wall = wall_seconds, end = t;
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "wall_time_s", PETSC_REAL, &wall));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "steps", PETSC_INT, &steps));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "end_time", PETSC_REAL, &end));
+  PetscCall(PetscViewerDestroy(&viewer));
   PetscFunctionReturn(0);
 }
 

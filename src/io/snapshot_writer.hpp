@@ -1,10 +1,13 @@
 // HDF5 output of snapshots (schema in README.md) and the XDMF index beside it
 // so ParaView opens the particles with their fields.
 //
-//   /                      attributes geometry, h, units, scene, options, material_names
+//   /                      attributes geometry, h, units, scene, options, material_names,
+//                          materials (the parameters used), csph_version
 //   /snapshots/NNNNNNNN    attributes time, step; 1-D datasets of length N:
 //                          coordinates and velocities (r, z, v_r, v_z in rz), rho, e, p, c,
-//                          mass, material, id; strength scenes add s_rr, s_zz, s_rz, s_tt, eps_p
+//                          mass, material, id; strength scenes add s_rr, s_zz, s_rz, s_tt, eps_p;
+//                          N x 3 points and velocity, N x 6 deviatoric_stress for ParaView (io/xdmf.hpp)
+//   /                      at the end of a run: wall_time_s, steps, end_time
 #pragma once
 #include <string>
 #include <vector>
@@ -12,12 +15,15 @@
 #include <petscsys.h>
 
 #include "app/partition.hpp"
+#include "io/xdmf.hpp"
 #include "physics/sph_model.hpp"
 
 namespace csph {
 
 struct OutputAttributes {
   std::string scene, options, material_names;
+  std::string materials; // the material parameters used, one material a line
+  std::string version;   // csph's (app/version.hpp)
 };
 
 class SnapshotWriter {
@@ -35,6 +41,10 @@ public:
   // run stopped).
   PetscErrorCode write(const SphModel &model, const NaturalSlice &slice, PetscInt step, double t,
                        const std::string &note = "");
+  // The end of a run (or of its restarted part): root attributes wall_time_s
+  // (the time integration's wall time), steps (the step count reached, from
+  // t = 0 across restarts) and end_time.
+  PetscErrorCode write_run_summary(double wall_seconds, PetscInt steps, double t);
   PetscInt last_step() const { return last_step_; }
   const std::string &path() const { return path_; }
 
@@ -43,13 +53,8 @@ private:
   PetscErrorCode write_xdmf() const;
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::string path_;
-  struct Entry {
-    PetscInt step;
-    double t;
-    PetscInt n;
-  };
-  std::vector<Entry> written_;
-  std::vector<std::string> fields_;
+  std::vector<XdmfStep> written_;
+  XdmfFields fields_; // what the XDMF index shows of each snapshot
   Geometry geometry_ = Geometry::rz;
   PetscInt last_step_ = -1;
 };

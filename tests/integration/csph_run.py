@@ -85,3 +85,34 @@ class Checks:
     def finish(self):
         print("%d passed, %d failed" % (self.passed, self.failed))
         sys.exit(0 if self.failed == 0 and self.passed > 0 else 1)
+
+
+def write_synthetic(path, geometry, h, snapshots, scene, material_names, options=None, fixed_strings=False):
+    """Writes a csph-schema HDF5 file without running csph (the python tools'
+    tests build the fields they check against): root attributes as csph
+    writes them, one /snapshots/NNNNNNNN group per (step, time, arrays) of
+    `snapshots`, in the order given.  material_names: a list (joined with
+    commas) or the attribute's text; fixed_strings: fixed-length (numpy
+    bytes) string attributes instead of variable-length ones, as some HDF5
+    writers store them."""
+    import h5py
+    import numpy as np
+
+    def text(s):
+        return np.bytes_(s) if fixed_strings else s
+    if not isinstance(material_names, str):
+        material_names = ",".join(material_names)
+    with h5py.File(path, "w") as f:
+        f.attrs["geometry"] = text(geometry)
+        f.attrs["h"] = float(h)
+        f.attrs["units"] = text("cm, g, us (pressure Mbar)")
+        f.attrs["scene"] = text(scene)
+        f.attrs["options"] = text(options if options is not None else f"-csph_scene {scene} -csph_h {h}")
+        f.attrs["material_names"] = text(material_names)
+        grp = f.create_group("snapshots")
+        for step, time, arrays in snapshots:
+            g = grp.create_group(f"{step:08d}")
+            g.attrs["time"] = float(time)
+            g.attrs["step"] = int(step)
+            for name, values in arrays.items():
+                g.create_dataset(name, data=values)

@@ -111,21 +111,8 @@ class Particles:
 
 
 def write_run(path, h, names, scene, snapshots):
-    """csph-schema HDF5 file; snapshots is a list of (step, time, arrays)."""
-    with h5py.File(path, "w") as f:
-        f.attrs["geometry"] = "rz"
-        f.attrs["h"] = float(h)
-        f.attrs["units"] = "cm, g, us (pressure Mbar)"
-        f.attrs["scene"] = scene
-        f.attrs["options"] = f"-csph_scene {scene} -csph_h {h}"
-        f.attrs["material_names"] = ",".join(names)
-        grp = f.create_group("snapshots")
-        for step, time, arrays in snapshots:
-            g = grp.create_group(f"{step:08d}")
-            g.attrs["time"] = float(time)
-            g.attrs["step"] = int(step)
-            for name, values in arrays.items():
-                g.create_dataset(name, data=values)
+    """csph-schema HDF5 file (rz); snapshots is a list of (step, time, arrays)."""
+    csph_run.write_synthetic(path, "rz", h, snapshots, scene, names)
 
 
 def hole_depth(t):

@@ -47,23 +47,9 @@ R_OUT = 40.0           # outer radius at t=60 of a cloud of initial radius 100
 # --------------------------------------------------------------------------
 
 def write_run(path, geometry, h, snapshots, scene="noh", fixed_strings=False):
-    """Write a csph-schema HDF5 file; snapshots is a list of (step, time, arrays)."""
-    def text(s):
-        return np.bytes_(s) if fixed_strings else s
-    with h5py.File(path, "w") as f:
-        f.attrs["geometry"] = text(geometry)
-        f.attrs["h"] = float(h)
-        f.attrs["units"] = text("cm, g, us (pressure Mbar)")
-        f.attrs["options"] = text(f"-scene {scene} -h {h}")
-        f.attrs["material_names"] = text("ideal_gas, dummy")
-        f.attrs["scene"] = text(scene)
-        grp = f.create_group("snapshots")
-        for step, time, arrays in snapshots:
-            g = grp.create_group(f"{step:08d}")
-            g.attrs["time"] = float(time)
-            g.attrs["step"] = int(step)
-            for name, values in arrays.items():
-                g.create_dataset(name, data=values)
+    """A csph-schema HDF5 file; snapshots is a list of (step, time, arrays)."""
+    csph_run.write_synthetic(path, geometry, h, snapshots, scene, "ideal_gas, dummy",
+                             options=f"-scene {scene} -h {h}", fixed_strings=fixed_strings)
 
 
 def noh_state(R, t, nu, mass, unit_vectors, vel_names):
