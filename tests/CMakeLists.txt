@@ -11,6 +11,7 @@ catch_discover_tests(csph_tests PROPERTIES LABELS unit)
 # Integration tests: run the real program on a scene and check its output with
 # Debian's python3 (numpy, h5py). Each tests/integration/*.py is one ctest entry;
 # a first-line comment "# labels: a;b" sets its labels, "# timeout: N" its limit.
+# Exit code 77 means skipped (the test prints a SKIP line saying why).
 find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 file(GLOB CSPH_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.py)
 foreach(script ${CSPH_INTEGRATION_TESTS})
@@ -27,6 +28,6 @@ foreach(script ${CSPH_INTEGRATION_TESTS})
   endif()
   add_test(NAME ${name} COMMAND ${DEBIAN_PYTHON3} ${script}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77
     ENVIRONMENT "CSPH_BIN=$<TARGET_FILE:csph>;CSPH_SOURCE=${CMAKE_SOURCE_DIR};CSPH_WORK=${CMAKE_BINARY_DIR}/test-output;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()

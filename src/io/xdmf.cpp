@@ -63,8 +63,9 @@ std::vector<double> stress_tensor6(const StateLayout &L, const NaturalSlice &sli
 
 std::string connectivity_name(PetscInt n) { return "polyvertex_" + std::to_string(n); }
 
-// 0 .. N-1 as the dataset /xdmf/polyvertex_N: Polyvertex cell k is particle
-// k. Shared by all snapshots of N particles, written once per file.
+// 0 .. N-1 as the dataset /xdmf/polyvertex_N (N x 1, as PETSc writes an
+// index set: N cells of one node): Polyvertex cell k is particle k. Shared
+// by all snapshots of N particles, written once per file.
 PetscErrorCode write_connectivity(PetscViewer viewer, MPI_Comm comm, const Partition &part)
 {
   PetscFunctionBeginUser;
@@ -126,7 +127,7 @@ void write_grid(std::ostream &f, const std::string &h5_name, const XdmfStep &e, 
   f << "   <Grid Name=\"step" << e.step << "\" GridType=\"Uniform\">\n"
     << "    <Time Value=\"" << time << "\"/>\n"
     << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n     "
-    << data_item(n, "Int", sizeof(PetscInt), h5_name + ":/xdmf/" + connectivity_name(e.n)) << "\n    </Topology>\n"
+    << data_item(n + " 1", "Int", sizeof(PetscInt), h5_name + ":/xdmf/" + connectivity_name(e.n)) << "\n    </Topology>\n"
     << "    <Geometry GeometryType=\"XYZ\">\n     " << data_item(n + " 3", "Float", 8, in + "points")
     << "\n    </Geometry>\n";
   attribute("velocity", "Vector", data_item(n + " 3", "Float", 8, in + "velocity"));

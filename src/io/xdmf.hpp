@@ -12,7 +12,7 @@
 //   /snapshots/NNNNNNNN/deviatoric_stress  N x 6  strength scenes: (s_rr, s_zz, s_tt, s_rz, 0, 0),
 //                                                  ParaView's Tensor6 order (XX, YY, ZZ, XY,
 //                                                  YZ, XZ) with x = r, y = z, z = theta
-//   /xdmf/polyvertex_N                     N      0 .. N-1 (one shared by every snapshot)
+//   /xdmf/polyvertex_N                     N x 1  0 .. N-1 (one shared by every snapshot)
 #pragma once
 #include <string>
 #include <vector>
