@@ -421,6 +421,7 @@ def penetration_metrics(path, target=None, bin_h=DEFAULTS["bin_h"],
     result are mm, times us, velocities km/s.
     """
     run = path if isinstance(path, csph_h5.Run) else csph_h5.open_run(path)
+    run.require_impact("impact_metrics.py")
     ref = Reference(run, target)
     params = _params(run, bin_h, axis_h, threshold, n_dense, weighting)
     dz = bin_h * run.h
@@ -519,6 +520,7 @@ def debris_metrics(path, target=None, bin_h=DEFAULTS["bin_h"],
     result are mm, velocities km/s.
     """
     run = path if isinstance(path, csph_h5.Run) else csph_h5.open_run(path)
+    run.require_impact("impact_metrics.py")
     ref = Reference(run, target)
     params = _params(run, bin_h, DEFAULTS["axis_h"], threshold, n_dense, weighting)
     del params["axis_h"], params["axis_radius_mm"]
@@ -618,4 +620,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(csph_h5.cli(main))

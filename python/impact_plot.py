@@ -3,10 +3,12 @@
 
 Usage::
 
-    impact_plot.py OUT.png FILE.h5 [--snapshot last|first|INDEX]
+    impact_plot.py OUT.png FILE.h5 [--snapshot last|first|INDEX] [--field NAME]
                    [--xlim A B] [--ylim A B] [--title TEXT] [--horizontal]
         Particle plot like Figs. 3 and 4: every particle is a dot coloured by
-        material (legend with the material names and counts), mirrored about
+        material (legend with the material names and counts), or with
+        ``--field rho|p|eps_p|...`` by that field (colour bar; a
+        multi-component field such as velocity by its norm), mirrored about
         the axis (drawn at r and -r) so the full cross-section shows, with
         equal axis scales.  Horizontal axis r (mm), vertical axis z (mm); with
         ``--horizontal`` the flight direction -z points to the right
@@ -51,12 +53,6 @@ def material_colour(name, index):
     return MATERIAL_COLOURS.get(key, FALLBACK[index % len(FALLBACK)])
 
 
-def _which(text):
-    if text in ("first", "last"):
-        return text
-    return int(text)
-
-
 def _limits(values, margin=0.04):
     lo, hi = float(np.min(values)), float(np.max(values))
     pad = margin * max(hi - lo, 1e-6)
@@ -64,10 +60,13 @@ def _limits(values, margin=0.04):
 
 
 def particle_figure(out, path, which="last", xlim=None, ylim=None, title=None,
-                    horizontal=False):
-    """Particle cross-section of one snapshot (see module docstring)."""
+                    horizontal=False, field=None):
+    """Particle cross-section of one snapshot (see module docstring),
+    coloured by material or, given ``field``, by that field."""
     run = csph_h5.open_run(path)
+    run.require_impact("impact_plot.py")
     snap = run.snapshot(which)
+    values, label = csph_h5.field_values(snap, field, run.path) if field else (None, None)
     r = np.asarray(snap["r"], dtype=float) * CM_TO_MM
     z = np.asarray(snap["z"], dtype=float) * CM_TO_MM
     mat = np.asarray(snap["material"])
@@ -78,7 +77,6 @@ def particle_figure(out, path, which="last", xlim=None, ylim=None, title=None,
     else:
         x, y = np.concatenate([r, -r]), np.concatenate([z, z])
         xlabel, ylabel = "r (mm)", "z (mm)"
-    m2 = np.concatenate([mat, mat])
     xlim = tuple(xlim) if xlim else _limits(x)
     ylim = tuple(ylim) if ylim else _limits(y)
 
@@ -99,8 +97,32 @@ def particle_figure(out, path, which="last", xlim=None, ylim=None, title=None,
     if not math.isfinite(spacing):
         spacing = 0.5 * run.h
     diam = float(np.clip(0.8 * spacing * CM_TO_MM * pts_per_mm, 0.4, 6.0))
-    # Most numerous material first, so smaller bodies (the projectile) stay
-    # visible on top; legend in material-id order.
+    if field:
+        csph_h5.draw_field(ax, x, y, np.concatenate([values, values]), label, diam ** 2)
+    else:
+        draw_materials(ax, run, x, y, mat, diam)
+    if horizontal:
+        ax.axhline(0.0, color="k", lw=0.4, ls=":")
+    else:
+        ax.axvline(0.0, color="k", lw=0.4, ls=":")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    head = title if title else (run.scene or os.path.basename(path))
+    sub = f"t = {snap.time:.3g} us, N = {snap.n} particles" + (f", colour: {label}" if field else "")
+    if title and run.scene:
+        sub = f"{run.scene}: " + sub
+    ax.set_title(f"{head}\n{sub}")
+    fig.tight_layout()
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+
+
+def draw_materials(ax, run, x, y, mat, diam):
+    """One colour per material with a legend of names and counts; the most
+    numerous material first, so smaller bodies (the projectile) stay
+    visible on top; legend in material-id order.  x, y: the mirrored
+    particles (twice the snapshot's), mat: the snapshot's material ids."""
+    m2 = np.concatenate([mat, mat])
     ids, counts = np.unique(mat, return_counts=True)
     handles = {}
     for k, count in sorted(zip(ids.tolist(), counts.tolist()), key=lambda kc: -kc[1]):
@@ -109,22 +131,8 @@ def particle_figure(out, path, which="last", xlim=None, ylim=None, title=None,
         handles[k] = ax.scatter(x[sel], y[sel], s=diam ** 2, c=material_colour(name, k),
                                 marker="o", linewidths=0, label=f"{name} ({count})",
                                 rasterized=True)
-    if horizontal:
-        ax.axhline(0.0, color="k", lw=0.4, ls=":")
-    else:
-        ax.axvline(0.0, color="k", lw=0.4, ls=":")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    head = title if title else (run.scene or os.path.basename(path))
-    sub = f"t = {snap.time:.3g} us, N = {snap.n} particles"
-    if title and run.scene:
-        sub = f"{run.scene}: " + sub
-    ax.set_title(f"{head}\n{sub}")
     ax.legend(handles=[handles[k] for k in sorted(handles)], loc="best",
               markerscale=max(1.0, 6.0 / diam), fontsize="small", framealpha=0.85)
-    fig.tight_layout()
-    fig.savefig(out, dpi=150)
-    plt.close(fig)
 
 
 def depth_figure(out, json_path, title=None):
@@ -176,17 +184,19 @@ def main(argv=None):
         ap.add_argument("out", help="output PNG")
         ap.add_argument("file", help="csph HDF5 file (rz)")
         ap.add_argument("--snapshot", default="last", help="last, first or an index")
+        ap.add_argument("--field", help="colour by this field (rho, p, eps_p, s_rr, velocity, ...) "
+                        "instead of by material")
         ap.add_argument("--xlim", type=float, nargs=2, metavar=("A", "B"), help="mm")
         ap.add_argument("--ylim", type=float, nargs=2, metavar=("A", "B"), help="mm")
         ap.add_argument("--title")
         ap.add_argument("--horizontal", action="store_true",
                         help="flight direction (-z) to the right")
         args = ap.parse_args(argv)
-        particle_figure(args.out, args.file, _which(args.snapshot), args.xlim,
-                        args.ylim, args.title, args.horizontal)
+        particle_figure(args.out, args.file, args.snapshot, args.xlim,
+                        args.ylim, args.title, args.horizontal, args.field)
     print(os.path.abspath(args.out))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(csph_h5.cli(main))

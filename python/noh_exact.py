@@ -80,3 +80,27 @@ def pressure(r, t, nu, gamma=GAMMA, rho0=1.0, u0=1.0):
     """Exact pressure (Mbar), (gamma-1) rho e: (gamma-1)/2 rho_post u0^2 behind, 0 ahead."""
     return ((gamma - 1.0) * density(r, t, nu, gamma, rho0, u0)
             * energy(r, t, nu, gamma, u0))
+
+
+def main(argv=None):
+    """Command line: the exact profile at a few radii as a table."""
+    import argparse
+    ap = argparse.ArgumentParser(prog="noh_exact.py", description="Exact Noh solution (ideal gas, rho0 = u0 = 1): "
+                                 "density, velocity, energy and pressure at the radii given.")
+    ap.add_argument("radii", nargs="*", type=float, default=[5.0, 19.9, 20.1, 30.0], help="radii, cm")
+    ap.add_argument("--nu", type=int, choices=(1, 2, 3), default=3, help="1 planar, 2 cylindrical, 3 spherical")
+    ap.add_argument("--t", type=float, default=60.0, help="time, us (default 60)")
+    ap.add_argument("--gamma", type=float, default=GAMMA)
+    args = ap.parse_args(argv)
+    r = np.asarray(args.radii, dtype=float)
+    print(f"# nu = {args.nu}, t = {args.t:g} us, gamma = {args.gamma:g}, shock at {shock_radius(args.t, args.nu, args.gamma):g} cm")
+    print("# r (cm)   rho (g/cm^3)   v (cm/us)   e (Mbar cm^3/g)   p (Mbar)")
+    for ri, rho, v, e, p in zip(r, density(r, args.t, args.nu, args.gamma), velocity(r, args.t, args.nu, args.gamma),
+                                energy(r, args.t, args.nu, args.gamma), pressure(r, args.t, args.nu, args.gamma)):
+        print(f"{ri:8.4g} {rho:14.6g} {v:11.4g} {e:17.6g} {p:11.6g}")
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

@@ -191,6 +191,7 @@ def noh_metrics(run, nu=None, plateau=None, preshock=None, l1=None,
     """
     if not isinstance(run, csph_h5.Run):
         run = csph_h5.open_run(run)
+    run.require_noh("noh_metrics.py")
     if nu is None:
         nu = csph_h5.DEFAULT_NU[run.geometry]
     if nu not in csph_h5.KIND_FOR_NU:
@@ -259,7 +260,7 @@ def main(argv=None):
     ap.add_argument("--snapshot", default="last",
                     help="snapshot index or 'first'/'last' (default last)")
     args = ap.parse_args(argv)
-    which = args.snapshot if args.snapshot in ("first", "last") else int(args.snapshot)
+    which = args.snapshot  # an index, first or last: Run.snapshot checks it
     result = noh_metrics(args.file, nu=args.nu, plateau=args.plateau,
                          preshock=args.preshock, l1=args.l1,
                          bin_width=args.bin_width, gamma=args.gamma, which=which)
@@ -269,4 +270,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(csph_h5.cli(main))

@@ -39,6 +39,7 @@ def final_state(path, nu):
     Returns (run, snap, R, v_R) with R in cm and v_R in cm/us.
     """
     run = csph_h5.open_run(path)
+    run.require_noh("plot_noh.py")
     snap = run.snapshot("last")
     kind = csph_h5.KIND_FOR_NU[nu]
     return (run, snap, csph_h5.radius(snap, run.geometry, kind),
@@ -167,4 +168,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(csph_h5.cli(main))

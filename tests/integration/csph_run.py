@@ -116,3 +116,47 @@ def write_synthetic(path, geometry, h, snapshots, scene, material_names, options
             g.attrs["step"] = int(step)
             for name, values in arrays.items():
                 g.create_dataset(name, data=values)
+
+
+def png_stats(path):
+    """What a PNG shows: (fraction of pixels that are not the background,
+    number of distinct colours among them, the RGB image as floats).  The
+    background is the colour of the corner pixel."""
+    import matplotlib.image
+    import numpy as np
+    img = matplotlib.image.imread(path)[..., :3]
+    background = np.all(np.abs(img - img[0, 0]) < 0.03, axis=-1)
+    colours = len(np.unique((img[~background] * 255).astype(np.uint8).reshape(-1, 3), axis=0))
+    return 1.0 - background.mean(), colours, img
+
+
+def png_not_blank(path, min_drawn=0.02, min_colours=20):
+    """(ok, description): the file is a PNG with at least `min_drawn` of its
+    pixels drawn in at least `min_colours` colours (a colour map in use)."""
+    import os
+    if not os.path.isfile(path):
+        return False, "%s: not written" % path
+    with open(path, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            return False, "%s: not a PNG" % path
+    drawn, colours, img = png_stats(path)
+    return (drawn >= min_drawn and colours >= min_colours,
+            "%s: %dx%d, %.1f%% drawn, %d colours" % (os.path.basename(path), img.shape[1], img.shape[0], 100 * drawn, colours))
+
+
+PYTHON_TOOLS = os.path.join(SOURCE, "python")
+
+
+def run_tool(args, timeout=120):
+    """Runs python/NAME.py ARGS as a program (its shebang and execute bit,
+    not through sys.executable); returns the CompletedProcess."""
+    env = dict(os.environ, MPLBACKEND="Agg")
+    return subprocess.run([os.path.join(PYTHON_TOOLS, args[0])] + [str(a) for a in args[1:]], capture_output=True,
+                          text=True, timeout=timeout, env=env)
+
+
+def one_line_error(p):
+    """(ok, stderr): a refusal as the tools must give it: exit status 2, one
+    line on stderr, no traceback."""
+    err = p.stderr.strip()
+    return p.returncode == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err

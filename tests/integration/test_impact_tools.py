@@ -289,9 +289,37 @@ def _run(args):
     return p.stdout
 
 
-def _png(C, path, what):
+def _png(C, path, what, min_colours=5):
     size = os.path.getsize(path) if os.path.exists(path) else 0
-    C.check(size > 10_000, f"plot {what}: {os.path.basename(path)} {size} bytes")
+    ok, seen = csph_run.png_not_blank(path, min_colours=min_colours)
+    C.check(size > 10_000 and ok, f"plot {what}: {size} bytes, {seen}")
+
+
+def gas_file(path):
+    """A small rz ideal-gas file (a Noh-like run), for the refusals."""
+    r, z = lattice(1.0, 1.0, -1.0, 0.1)
+    n = r.size
+    arrays = {"r": r, "z": z, "v_r": -r, "v_z": -z, "rho": np.ones(n), "e": np.zeros(n), "p": np.zeros(n),
+              "c": np.zeros(n), "mass": r * 0.01, "material": np.zeros(n, np.int32), "id": np.arange(n)}
+    csph_run.write_synthetic(path, "rz", 0.1, [(0, 0.0, arrays)], "noh-spherical-rz", ["gas"])
+    return path
+
+
+def test_refusals(C, work, rod, debris):
+    """A Noh tool on an impact file, an impact tool on a gas file: one line, exit 2."""
+    gas = gas_file(os.path.join(work, "gas_rz.h5"))
+    png = os.path.join(work, "refused.png")
+    for cmd, says in ((["plot_noh.py", "profile", png, debris], "not a Noh implosion"),
+                      (["plot_noh.py", "fig2b", png, rod], "not a Noh implosion"),
+                      (["noh_metrics.py", rod], "not a Noh implosion"),
+                      (["impact_metrics.py", gas, "--kind", "penetration"], "not an impact run"),
+                      (["impact_plot.py", png, gas], "not an impact run"),
+                      (["impact_plot.py", png, debris, "--field", "nope"], "no field 'nope'"),
+                      (["impact_plot.py", png, debris, "--snapshot", "7"], "no snapshot 7")):
+        p = csph_run.run_tool(cmd)
+        ok, err = csph_run.one_line_error(p)
+        C.check(ok and says in err and not os.path.exists(png),
+                f"refused: {cmd[0]} {' '.join(os.path.basename(a) for a in cmd[1:])}: exit {p.returncode}: {err[-300:]}")
 
 
 def test_cli(C, work, rod, debris):
@@ -325,13 +353,20 @@ def test_cli(C, work, rod, debris):
                                           debris, "--horizontal", "--xlim", "-5", "35",
                                           "--ylim", "-25", "25"]),
         ("depth vs time", ["depth", os.path.join(work, "rod_depth.png"), jpath]),
+        ("debris coloured by rho", [os.path.join(work, "debris_rho.png"), debris, "--field", "rho"]),
+        ("rod coloured by v_z", [os.path.join(work, "rod_vz.png"), rod, "--field", "v_z", "--snapshot", "2"]),
+        ("rod coloured by eps_p", [os.path.join(work, "rod_eps_p.png"), rod, "--field", "eps_p"]),
     ]
     for what, args in jobs:
         png = args[1] if args[0] in ("depth", "particles") else args[0]
         if os.path.exists(png):
             os.remove(png)
         _run([plot] + args)
-        _png(C, png, what)
+        _png(C, png, what, min_colours=20 if "--field" in args else 5)
+    png = os.path.join(work, "debris_field_v_z.png")
+    p = csph_run.run_tool(["csph_h5.py", "plot", debris, "v_z", "-o", png])
+    C.check(p.returncode == 0, "csph_h5.py plot debris v_z: exit %d %s" % (p.returncode, p.stderr[-300:]))
+    _png(C, png, "csph_h5.py plot of v_z", min_colours=20)
 
 
 def run_all(work):
@@ -353,6 +388,7 @@ def run_all(work):
         if rod is None or debris is None:
             raise RuntimeError("synthetic files missing")
         test_cli(C, work, rod, debris)
+        test_refusals(C, work, rod, debris)
     except Exception:
         C.check(False, "cli: exception")
         traceback.print_exc(file=sys.stdout)

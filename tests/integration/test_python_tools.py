@@ -102,6 +102,8 @@ def rz_file(path, rho_factor=1.0):
     final = noh_state(R, T_FINAL, 3, mass, [r / R, z / R], ["v_r", "v_z"])
     final.update(r=r, z=z)
     final["rho"] = final["rho"] * rho_factor
+    # The N x 3 arrays csph writes for ParaView (plotted as their norm).
+    final["velocity"] = np.column_stack([final["v_r"], final["v_z"], np.zeros_like(r)])
     scale = initial_radius(R, T_FINAL, 3) / R
     init = noh_state(R * scale, 0.0, 3, mass, [r / R, z / R], ["v_r", "v_z"])
     init.update(r=r * scale, z=z * scale)
@@ -285,12 +287,77 @@ def test_metrics_cli(ctx):
     assert proc.stdout == "" and proc.stderr == "", "imports must have no side effects"
 
 
-def _check_png(path):
-    assert os.path.isfile(path), f"{path} not written"
+def _check_png(path, min_colours=5):
+    ok, what = csph_run.png_not_blank(path, min_colours=min_colours)
+    assert ok, f"blank or missing plot: {what}"
     size = os.path.getsize(path)
     assert size > 10_000, f"{path} too small ({size} bytes)"
-    with open(path, "rb") as f:
-        assert f.read(8) == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+
+
+def test_help_every_script(ctx):
+    scripts = sorted(f for f in os.listdir(PYTHON_DIR) if f.endswith(".py"))
+    assert "csph_h5.py" in scripts and len(scripts) >= 10, scripts
+    for name in scripts:
+        path = os.path.join(PYTHON_DIR, name)
+        with open(path) as f:
+            first = f.readline().rstrip("\n")
+        assert first == "#!/usr/bin/python3", f"{name}: first line {first!r}"
+        assert os.access(path, os.X_OK), f"{name}: not executable"
+        p = csph_run.run_tool([name, "--help"])
+        assert p.returncode == 0 and "usage" in p.stdout.lower() and not p.stderr, \
+            f"{name} --help: exit {p.returncode}\n{p.stdout[-300:]}{p.stderr[-1500:]}"
+        print(f"     {name} --help: {p.stdout.strip().splitlines()[0]}")
+
+
+def test_bad_files(ctx):
+    missing = os.path.join(ctx.dir, "no_such_file.h5")
+    text = os.path.join(ctx.dir, "not_hdf5.h5")
+    with open(text, "w") as f:
+        f.write("not an HDF5 file\n")
+    other = os.path.join(ctx.dir, "other_hdf5.h5")
+    with h5py.File(other, "w") as f:
+        f.create_dataset("x", data=np.arange(3))
+    png = os.path.join(ctx.dir, "bad.png")
+    commands = [["csph_h5.py", "info", "{}"], ["csph_h5.py", "plot", "{}", "rho"], ["noh_metrics.py", "{}"],
+                ["plot_noh.py", "profile", png, "{}"], ["plot_noh.py", "fig2b", png, "{}"],
+                ["impact_metrics.py", "{}", "--kind", "debris"], ["impact_plot.py", png, "{}"]]
+    for bad, says in ((missing, "no such file"), (text, "not an HDF5 file"), (other, "not a csph output")):
+        for cmd in commands:
+            p = csph_run.run_tool([a.replace("{}", bad) for a in cmd])
+            ok, err = csph_run.one_line_error(p)
+            assert ok and says in err and bad in err, f"{cmd[0]} on {bad}: exit {p.returncode}, stderr:\n{p.stderr}"
+        print(f"     {os.path.basename(bad)}: {err}")
+    for cmd, says in ((["csph_h5.py", "plot", ctx.cyl, "rho", "--snapshot", "5"], "no snapshot 5"),
+                      (["noh_metrics.py", ctx.cyl, "--snapshot", "-3"], "no snapshot -3"),
+                      (["plot_noh.py", "fig2a", png, ctx.cyl, missing], "no such file"),
+                      (["csph_h5.py", "plot", ctx.cyl, "nope"], "no field 'nope'"),
+                      (["csph_h5.py", "plot", ctx.cyl, "rho", "--snapshot", "x"], "snapshot 'x'")):
+        p = csph_run.run_tool(cmd)
+        ok, err = csph_run.one_line_error(p)
+        assert ok and says in err, f"{cmd}: exit {p.returncode}, stderr:\n{p.stderr}"
+        print(f"     {' '.join(os.path.basename(a) for a in cmd)}: {err}")
+    assert not os.path.exists(png), "a refused command wrote its PNG"
+
+
+def test_csph_h5_cli(ctx):
+    p = csph_run.run_tool(["csph_h5.py", "info", ctx.rz])
+    assert p.returncode == 0, p.stderr
+    for want in ("geometry rz", "3 snapshots", "material_names", "scene", "rho ", "v_z ", "1500"):
+        assert want in p.stdout, f"info lacks {want!r}:\n{p.stdout}"
+    for path, args in ((ctx.rz, ["rho"]), (ctx.rz, ["v_z", "--snapshot", "0"]), (ctx.cyl, ["e", "--snapshot", "first"]),
+                       (ctx.rz, ["velocity"])):
+        out = os.path.join(ctx.dir, f"field_{os.path.basename(path)}_{args[0]}.png")
+        if os.path.exists(out):
+            os.remove(out)
+        p = csph_run.run_tool(["csph_h5.py", "plot", path] + args + ["-o", out])
+        assert p.returncode == 0 and p.stdout.strip() == out, f"plot {args}: {p.stderr}"
+        _check_png(out, min_colours=50)  # a colour map over the particles
+        print(f"     {csph_run.png_not_blank(out)[1]}")
+    default = os.path.splitext(ctx.cyl)[0] + "_rho_00002400.png"
+    if os.path.exists(default):
+        os.remove(default)
+    p = csph_run.run_tool(["csph_h5.py", "plot", ctx.cyl, "rho"])
+    assert p.returncode == 0 and os.path.exists(default), f"default output name: {p.stdout} {p.stderr}"
 
 
 def test_plots(ctx):
@@ -312,7 +379,7 @@ def test_plots(ctx):
 TESTS = [test_exact_solution, test_reader_cyl1d, test_reader_rz,
          test_radius_planar_cart, test_metrics_cyl1d_exact, test_metrics_rz_exact,
          test_metrics_detect_low_density, test_metrics_detect_shock_offset,
-         test_metrics_cli, test_plots]
+         test_metrics_cli, test_plots, test_help_every_script, test_bad_files, test_csph_h5_cli]
 
 
 def run_all(workdir):
