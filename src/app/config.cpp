@@ -1,8 +1,8 @@
 #include "app/config.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -219,10 +219,10 @@ std::vector<std::string> RunConfig::material_names() const
 std::string RunConfig::material_parameters() const
 {
   std::string text;
-  auto put = [&text](const char *key, double v) {
+  auto put = [&text](const char *key, double v) { // the shortest text that reads back as v
     char buf[64];
-    std::snprintf(buf, sizeof buf, " %s=%.17g", key, v);
-    text += buf;
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    text += std::string(" ") + key + "=" + std::string(buf, end);
   };
   for (const Material &m : materials) {
     text += m.name + ": eos=" + (m.eos == EosKind::ideal_gas ? "ideal_gas" : "mie_gruneisen");

@@ -10,9 +10,8 @@ material and id as integers) with the values of the HDF5 file; the legacy
 XDMF reader and Xdmf3ReaderT read the same; a copy of an .xmf/.h5 pair in
 another folder opens from a third working directory (the .xmf names the
 .h5 relative to its own folder); and a rendered PNG of the RZ density is not
-blank (many colours, both ends of the colour map).  The HDF5 side: the N x 3
-points are (r, z, 0) / (r, 0, 0), the connectivity 0..N-1, the multi-
-component arrays the same on 2 ranks as on 1.
+blank (many colours, both ends of the colour map).  (What the HDF5 file
+and the .xmf hold without ParaView: test_output_files.py.)
 
 ParaView is heavy (143 Debian packages, ~800 MB installed, ~3 min): it is not
 in examples/setup.sh.  When pvpython or xvfb-run is missing, this test
@@ -35,6 +34,12 @@ import csph_run
 PACKAGES = ["paraview", "python3-paraview", "xvfb", "xauth"]
 HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP = 77
+#: The reduced runs: options file and options (a few seconds in all).
+REDUCED = {
+    "noh1d": ["noh-cylindrical-1d", "-csph_h", 2.0, "-ts_max_time", 10, "-csph_snapshot_dt", 5],
+    "nohrz": ["noh-spherical-rz", "-csph_h", 5.6, "-ts_max_time", 20, "-csph_snapshot_dt", 10],
+    "impact": ["impact-cu-al", "-csph_h", 0.128, "-ts_max_time", 2, "-csph_snapshot_dt", 1],
+}
 
 
 def have_paraview():
@@ -90,44 +95,13 @@ def h5_last(path):
 
 
 def make_runs(work):
-    """The three reduced runs (and the impact on 2 ranks); {label: h5 path}."""
+    """The three reduced runs; {label: h5 path}."""
     opts = csph_run.options
-    runs = {
-        "noh1d": ["-options_file", opts("noh-cylindrical-1d"), "-csph_h", 2.0, "-ts_max_time", 10, "-csph_snapshot_dt", 5],
-        "nohrz": ["-options_file", opts("noh-spherical-rz"), "-csph_h", 5.6, "-ts_max_time", 20, "-csph_snapshot_dt", 10],
-        "impact": ["-options_file", opts("impact-cu-al"), "-csph_h", 0.128, "-ts_max_time", 2, "-csph_snapshot_dt", 1],
-    }
     out = {}
-    for label, args in runs.items():
+    for label, args in REDUCED.items():
         out[label] = os.path.join(work, label + ".h5")
-        csph_run.run(args + ["-csph_output", out[label]], timeout=300)
-    out["impact_2ranks"] = os.path.join(work, "impact_2ranks.h5")
-    csph_run.run(runs["impact"] + ["-csph_output", out["impact_2ranks"]], timeout=300, ranks=2)
+        csph_run.run(["-options_file", opts(args[0])] + args[1:] + ["-csph_output", out[label]], timeout=300)
     return out
-
-
-def check_hdf5(C, files):
-    """The arrays written for ParaView against the 1-D datasets they repeat."""
-    for label, geometry in (("noh1d", "cyl1d"), ("nohrz", "rz"), ("impact", "rz")):
-        last, xdmf = h5_last(files[label])
-        n = len(last["rho"])
-        zero = np.zeros(n)
-        z = last["z"] if geometry == "rz" else zero
-        vz = last["v_z"] if geometry == "rz" else zero
-        C.check(np.array_equal(last["points"], np.column_stack([last["r"], z, zero])),
-                "%s: points are (r, %s, 0), N x 3 = %s" % (label, "z" if geometry == "rz" else "0", last["points"].shape))
-        C.check(np.array_equal(last["velocity"], np.column_stack([last["v_r"], vz, zero])), "%s: velocity (v_r, v_z, 0)" % label)
-        C.check(list(xdmf) == ["polyvertex_%d" % n] and np.array_equal(xdmf["polyvertex_%d" % n], np.arange(n).reshape(n, 1)),
-                "%s: one connectivity dataset, 0..N-1 (N x 1)" % label)
-    last, _ = h5_last(files["impact"])
-    s = np.column_stack([last["s_rr"], last["s_zz"], last["s_tt"], last["s_rz"], np.zeros(len(last["rho"])), np.zeros(len(last["rho"]))])
-    C.check(np.array_equal(last["deviatoric_stress"], s) and np.abs(s).max() > 0,
-            "impact: deviatoric_stress = (s_rr, s_zz, s_tt, s_rz, 0, 0), nonzero")
-    two, two_x = h5_last(files["impact_2ranks"])
-    one, one_x = h5_last(files["impact"])
-    same = all(np.array_equal(one[k], two[k]) for k in ("points", "velocity", "deviatoric_stress")) and \
-        all(np.array_equal(one_x[k], two_x[k]) for k in one_x)
-    C.check(same, "impact: points, velocity, stress and connectivity the same on 2 ranks as on 1")
 
 
 def run_probe(C, xmfs, render, png, cwd):
@@ -183,20 +157,15 @@ def check_file(C, label, xmf, h5, seen, stem):
 
 
 def check_png(C, png):
-    import matplotlib.image
-    ok = os.path.exists(png)
-    C.check(ok, "density rendered: %s" % png)
-    if not ok:
+    ok, seen = csph_run.png_not_blank(png, min_drawn=0.02, min_colours=50)
+    if not os.path.exists(png):
+        C.check(False, seen)
         return
-    img = matplotlib.image.imread(png)[..., :3]
-    background = np.all(img > 0.97, axis=-1)
-    drawn = 1.0 - background.mean()
-    colours = len(np.unique((img[~background] * 255).astype(np.uint8).reshape(-1, 3), axis=0))
+    _, _, img = csph_run.png_stats(png)
     red = np.sum((img[..., 0] > 0.6) & (img[..., 2] < 0.35))
     blue = np.sum((img[..., 2] > 0.6) & (img[..., 0] < 0.35))
-    C.check(drawn > 0.02 and colours > 50 and red > 100 and blue > 100,
-            "PNG %dx%d not blank: %.1f%% drawn, %d colours, %d red and %d blue pixels (both ends of rho)"
-            % (img.shape[1], img.shape[0], 100 * drawn, colours, red, blue))
+    C.check(ok and red > 100 and blue > 100,
+            "density PNG not blank: %s, %d red and %d blue pixels (both ends of rho): %s" % (seen, red, blue, png))
 
 
 def main():
@@ -204,7 +173,6 @@ def main():
     C = csph_run.Checks("paraview")
     with csph_run.work_dir("paraview") as work:
         files = make_runs(work)
-        check_hdf5(C, files)
         # A copy of the pair in another folder, opened from a third one.
         moved = os.path.join(work, "moved")
         os.makedirs(moved, exist_ok=True)
