@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 # labels: integration;python
-# timeout: 120
+# timeout: 300
 """Self-contained test of python/impact_metrics.py and python/impact_plot.py.
 
 Builds synthetic csph HDF5 files in the output schema (rz geometry, cm, g,

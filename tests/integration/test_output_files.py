@@ -4,8 +4,8 @@
 """What an output file holds beyond the physics (no ParaView needed; what
 ParaView makes of it: test_paraview.py).
 
-* Root attributes: csph_version (git describe of the source at build time,
-  or the fallback outside a git checkout), the material parameters used
+* Root attributes: csph_version (git describe of the source at build time:
+  a commit at or before HEAD; anything outside a git checkout), the material parameters used
   (equal to options/materials.opts for copper and aluminium, gamma for the
   gas), and at the end wall_time_s, steps and end_time equal to what the run
   printed; after a restart, the restarted run's.
@@ -64,26 +64,35 @@ def parse_materials(text):
     return out
 
 
-def expected_version():
+def git(*args):
     try:
-        p = subprocess.run(["git", "-C", csph_run.SOURCE, "describe", "--tags", "--always", "--dirty"],
-                           capture_output=True, text=True, timeout=30)
+        p = subprocess.run(["git", "-C", csph_run.SOURCE] + list(args), capture_output=True, text=True, timeout=30)
     except OSError:
         return None
     return p.stdout.strip() if p.returncode == 0 else None
 
 
+def version_commit(version):
+    """The commit a `git describe --tags --always --dirty` text names:
+    TAG-N-gHASH[-dirty], TAG[-dirty] or HASH[-dirty]."""
+    text = version[:-len("-dirty")] if version.endswith("-dirty") else version
+    return text.rsplit("-g", 1)[1] if re.search(r"-\d+-g[0-9a-f]+$", text) else text
+
+
 def check_root(label, path, stdout):
     a = attrs(path)
     t, steps, wall = done_line(stdout)
-    want = expected_version()
     version = a.get("csph_version", "")
-    if want is None:
-        C.check(version.startswith("unknown") or bool(version), "%s: csph_version %r (not a git checkout)" % (label, version))
+    if git("rev-parse", "--git-dir") is None:
+        C.check(bool(version), "%s: csph_version %r (not a git checkout)" % (label, version))
     else:
-        # The build may be older than the working tree's last change to a
-        # file; the commit part must match.
-        C.check(version.split("-dirty")[0] == want.split("-dirty")[0], "%s: csph_version %r (git describe: %r)" % (label, version, want))
+        # The commit built, at or before HEAD (a commit after the build
+        # does not make the binary's version wrong).
+        commit = version_commit(version)
+        known = git("rev-parse", "--verify", "--quiet", commit + "^{commit}")
+        ancestor = known is not None and git("merge-base", "--is-ancestor", known, "HEAD") is not None
+        C.check(ancestor, "%s: csph_version %r names commit %s, HEAD or before (HEAD: %s)"
+                % (label, version, known, git("describe", "--tags", "--always", "--dirty")))
     C.check(a.get("steps") == steps and a.get("end_time") == t and 0 < a.get("wall_time_s", 0) <= wall + 0.01,
             "%s: steps %s, end_time %s, wall_time_s %.3g (printed: %d steps, t = %g, %.2f s)"
             % (label, a.get("steps"), a.get("end_time"), a.get("wall_time_s", 0), steps, t, wall))

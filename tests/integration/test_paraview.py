@@ -2,7 +2,7 @@
 # labels: integration;paraview
 # timeout: 1500
 """ParaView itself opens csph's output: Debian's pvpython (ParaView 5.11)
-under xvfb-run reads a reduced 1D Noh (cyl1d), RZ Noh and copper-aluminium
+on a virtual X display (Xvfb) reads a reduced 1D Noh (cyl1d), RZ Noh and copper-aluminium
 impact output with OpenDataFile (the default reader, Xdmf3ReaderS):
 every particle at every time step, the arrays (scalars, velocity as a
 3-vector, the deviatoric stress as a 6-component tensor in the impact,
@@ -14,12 +14,13 @@ blank (many colours, both ends of the colour map).  (What the HDF5 file
 and the .xmf hold without ParaView: test_output_files.py.)
 
 ParaView is heavy (143 Debian packages, ~800 MB installed, ~3 min): it is not
-in examples/setup.sh.  When pvpython or xvfb-run is missing, this test
+in examples/setup.sh.  When pvpython or Xvfb is missing, this test
 installs them (apt-get install --no-install-recommends paraview
 python3-paraview xvfb xauth) if it runs as root and apt can; set
 CSPH_PARAVIEW_INSTALL=0 to forbid that.  Otherwise it prints a SKIP line
 saying why and exits 77 (ctest reports the test as skipped).
 """
+import contextlib
 import json
 import os
 import shutil
@@ -43,7 +44,7 @@ REDUCED = {
 
 
 def have_paraview():
-    return shutil.which("pvpython") is not None and shutil.which("xvfb-run") is not None
+    return shutil.which("pvpython") is not None and shutil.which("Xvfb") is not None
 
 
 def install_paraview():
@@ -71,12 +72,33 @@ def install_paraview():
 def ensure_paraview():
     if have_paraview():
         return
-    print("pvpython or xvfb-run missing: installing %s (~800 MB, a few minutes)" % " ".join(PACKAGES), flush=True)
+    print("pvpython or Xvfb missing: installing %s (~800 MB, a few minutes)" % " ".join(PACKAGES), flush=True)
     why = install_paraview()
     if why:
-        print("SKIP test_paraview: ParaView (pvpython, xvfb-run) is not installed and %s; "
+        print("SKIP test_paraview: ParaView (pvpython, Xvfb) is not installed and %s; "
               "install it with: apt-get install -y --no-install-recommends %s" % (why, " ".join(PACKAGES)))
         sys.exit(SKIP)
+
+
+@contextlib.contextmanager
+def virtual_display():
+    """An Xvfb server of its own for pvpython (Debian's ParaView renders
+    through X only); yields its DISPLAY.  Started directly rather than by
+    xvfb-run, whose X authority set-up failed now and then on a loaded
+    machine ("bad X server connection")."""
+    read, write = os.pipe()
+    server = subprocess.Popen(["Xvfb", "-displayfd", str(write), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                              pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write)
+    with os.fdopen(read) as f:
+        number = f.readline().strip()  # written once the server accepts connections
+    try:
+        if not number:
+            raise RuntimeError("Xvfb did not start: %s" % server.stderr.read().decode()[-500:])
+        yield ":" + number
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
 
 
 def h5_snapshots(path):
@@ -109,12 +131,18 @@ def run_probe(C, xmfs, render, png, cwd):
     for old in (out_json, png):
         if os.path.exists(old):
             os.remove(old)
-    cmd = ["xvfb-run", "-a", "pvpython", os.path.join(HERE, "paraview_probe.py"), out_json] + xmfs + ["--render", render, png]
+    cmd = ["pvpython", os.path.join(HERE, "paraview_probe.py"), out_json] + xmfs + ["--render", render, png]
     t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=cwd)
+    with virtual_display() as display:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=cwd,
+                           env=dict(os.environ, DISPLAY=display))
+    if p.returncode != 0:  # what ParaView said (its stack traces left out)
+        with open(os.path.join(os.path.dirname(png), "paraview_probe.stderr"), "w") as f:
+            f.write(p.stderr)
+        said = [l for l in p.stderr.splitlines() if l.strip() and "0x" not in l][:40]
+        print("\n".join("    pvpython: " + l for l in said))
     C.check(p.returncode == 0 and os.path.exists(out_json),
-            "pvpython ran the probe (%.1f s, exit %d)%s" % (time.time() - t0, p.returncode,
-                                                          "" if p.returncode == 0 else ": " + p.stderr[-1500:]))
+            "pvpython ran the probe (%.1f s, exit %d)" % (time.time() - t0, p.returncode))
     if not os.path.exists(out_json):
         C.finish()
     with open(out_json) as f:

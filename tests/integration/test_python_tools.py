@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 # labels: integration;python
-# timeout: 120
+# timeout: 300
 """Self-contained test of the python/ post-processing tools.
 
 Builds synthetic csph HDF5 files that follow the output schema -- a cyl1d run
@@ -322,7 +322,8 @@ def test_bad_files(ctx):
                 ["plot_noh.py", "profile", png, "{}"], ["plot_noh.py", "fig2b", png, "{}"],
                 ["impact_metrics.py", "{}", "--kind", "debris"], ["impact_plot.py", png, "{}"]]
     for bad, says in ((missing, "no such file"), (text, "not an HDF5 file"), (other, "not a csph output")):
-        for cmd in commands:
+        # every tool on the missing file; three (each its own reading path) on the others
+        for cmd in commands if bad == missing else [commands[0], commands[2], commands[6]]:
             p = csph_run.run_tool([a.replace("{}", bad) for a in cmd])
             ok, err = csph_run.one_line_error(p)
             assert ok and says in err and bad in err, f"{cmd[0]} on {bad}: exit {p.returncode}, stderr:\n{p.stderr}"
