@@ -55,6 +55,7 @@ def install_paraview():
         return "not root, so it cannot be installed here"
     if shutil.which("apt-get") is None:
         return "no apt-get to install it with"
+    print("pvpython or Xvfb missing: installing %s (~800 MB, a few minutes)" % " ".join(PACKAGES), flush=True)
     env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
     cmd = ["apt-get", "-o", "DPkg::Lock::Timeout=900", "install", "-y", "--no-install-recommends"] + PACKAGES
     t0 = time.time()
@@ -72,7 +73,6 @@ def install_paraview():
 def ensure_paraview():
     if have_paraview():
         return
-    print("pvpython or Xvfb missing: installing %s (~800 MB, a few minutes)" % " ".join(PACKAGES), flush=True)
     why = install_paraview()
     if why:
         print("SKIP test_paraview: ParaView (pvpython, Xvfb) is not installed and %s; "
