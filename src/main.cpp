@@ -30,6 +30,7 @@ static const char help[] =
 #include "app/run_options.hpp"
 #include "errors.hpp"
 #include "integrate/interrupt.hpp"
+#include "app/version.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
 #include "kernel/ring_bessel.hpp"
@@ -142,7 +143,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   }
   std::string names;
   for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
-  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names};
+  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names, cfg.material_parameters(), csph::csph_version()};
   if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step));
   else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
 
@@ -170,6 +171,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscReal t;
   PetscCall(TSGetStepNumber(integrator.ts(), &steps));
   PetscCall(TSGetTime(integrator.ts(), &t));
+  PetscCall(integrator.writer().write_run_summary(integrator.progress().elapsed(), steps, t));
   // The wall time and the rate of this process (after a restart: since the restart).
   std::string since;
   if (restart) since = " (restarted at step " + std::to_string(restart_step) + ": " + std::to_string(steps - restart_step) + " steps in this run)";

@@ -7,6 +7,7 @@
 #include "app/config.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <dirent.h>
@@ -332,6 +333,31 @@ std::vector<std::string> known_scenes()
   }
   std::sort(scenes.begin(), scenes.end());
   return scenes;
+}
+
+std::string RunConfig::material_parameters() const
+{
+  std::string text;
+  auto put = [&text](const char *key, double v) { // the shortest text that reads back as v
+    char buf[64];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    text += std::string(" ") + key + "=" + std::string(buf, end);
+  };
+  for (const Material &m : materials) {
+    text += m.name + ": eos=" + (m.eos == EosKind::ideal_gas ? "ideal_gas" : "mie_gruneisen");
+    if (m.eos == EosKind::ideal_gas) put("gamma", m.gas.gamma);
+    else {
+      put("rho0", m.mg.rho0);
+      put("c0", m.mg.c0);
+      put("s", m.mg.s);
+      put("gamma0", m.mg.gamma0);
+    }
+    put("shear_modulus", m.shear_modulus);
+    put("yield", m.yield);
+    put("spall", m.spall_pressure);
+    text += "\n";
+  }
+  return text;
 }
 
 PetscErrorCode validate_ts_options()

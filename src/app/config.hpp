@@ -45,6 +45,10 @@ struct RunConfig {
   std::string options_text;        // the options of this run, for the output file
   bool help = false;               // -help: the blocks were listed, nothing validated
   std::vector<std::string> material_names() const;
+  // The parameters of every material of the table, one line each:
+  // "NAME: eos=KIND KEY=VALUE ..." with the -csph_material_NAME_KEY keys
+  // (gas: gamma from -csph_gamma), units cm, g, us, Mbar.
+  std::string material_parameters() const;
 };
 
 // Reads and validates every option; throws UserError naming the offending
