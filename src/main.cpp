@@ -25,6 +25,7 @@ static const char help[] =
 #include "app/errors.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
+#include "io/io_error.hpp"
 #include "kernel/ring_bessel.hpp"
 #include "physics/sph_model.hpp"
 #include "scene/scene.hpp"
@@ -207,14 +208,15 @@ PetscErrorCode run_csph(MPI_Comm comm)
 int main(int argc, char **argv)
 {
   if (!options_files_readable(argc, argv)) return 2;
+  csph::prefer_romio();
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
-  PetscBool traceback = PETSC_FALSE;
+  PetscBool traceback = PETSC_FALSE, hdf5_errors = PETSC_FALSE;
   PetscOptionsGetBool(NULL, NULL, "-csph_traceback", &traceback, NULL);
-  if (!traceback) {
-    PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+  PetscOptionsGetBool(NULL, NULL, "-csph_hdf5_errors", &hdf5_errors, NULL);
+  if (!traceback) PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+  if (!traceback && !hdf5_errors)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); // HDF5's own error stacks: our message says it in one line
-  }
   int status = 0;
   try {
     ierr = run_csph(PETSC_COMM_WORLD);
@@ -232,6 +234,9 @@ int main(int argc, char **argv)
   } catch (const csph::RunStopped &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: stopped: %s (last good state written)\n", e.what());
     status = 3;
+  } catch (const csph::IoError &e) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
+    status = 4;
   } catch (const std::exception &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 1;

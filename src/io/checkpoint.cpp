@@ -1,16 +1,21 @@
 #include "io/checkpoint.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+
+#include <unistd.h>
 
 #include <petscis.h>
 #include <petscvec.h>
 #include <petscviewerhdf5.h>
 
 #include "app/errors.hpp"
+#include "io/io_error.hpp"
+#include "io/parallel_hdf5.hpp"
 
 namespace csph {
 
@@ -33,36 +38,6 @@ std::string state_checksum(const double *u, std::size_t n)
 }
 
 namespace {
-
-PetscErrorCode write_doubles(PetscViewer viewer, MPI_Comm comm, const char *name, const double *v, PetscInt n, PetscInt bs)
-{
-  PetscFunctionBeginUser;
-  Vec x;
-  PetscCall(VecCreate(comm, &x));
-  PetscCall(VecSetSizes(x, n * bs, PETSC_DETERMINE));
-  PetscCall(VecSetBlockSize(x, bs));
-  PetscCall(VecSetFromOptions(x));
-  PetscScalar *a;
-  PetscCall(VecGetArray(x, &a));
-  for (PetscInt i = 0; i < n * bs; ++i) a[i] = v[i];
-  PetscCall(VecRestoreArray(x, &a));
-  PetscCall(PetscObjectSetName((PetscObject)x, name));
-  PetscCall(VecView(x, viewer));
-  PetscCall(VecDestroy(&x));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const int *v, PetscInt n)
-{
-  PetscFunctionBeginUser;
-  std::vector<PetscInt> w(v, v + n);
-  IS is;
-  PetscCall(ISCreateGeneral(comm, (PetscInt)w.size(), w.data(), PETSC_COPY_VALUES, &is));
-  PetscCall(PetscObjectSetName((PetscObject)is, name));
-  PetscCall(ISView(is, viewer));
-  PetscCall(ISDestroy(&is));
-  PetscFunctionReturn(0);
-}
 
 PetscErrorCode read_doubles(PetscViewer viewer, MPI_Comm comm, const char *name, std::vector<double> *out)
 {
@@ -115,6 +90,53 @@ bool has_hdf5_signature(const std::string &path)
   return f.gcount() == 8 && std::memcmp(magic, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
+// The checkpoint's datasets and attributes, in the open /checkpoint group;
+// the same datasets VecView and ISView would write (what read_checkpoint
+// loads): state N x nfields, mass N, material and id N x 1.
+PetscErrorCode write_checkpoint_contents(ParallelFile *f, const SphModel &model, const NaturalSlice &slice,
+                                         const std::string &scene, double t, PetscInt step, double dt, const char *sum)
+{
+  PetscFunctionBeginUser;
+  const StateLayout &L = model.layout();
+  PetscCall(write_parallel_dataset(f, "state", H5T_NATIVE_DOUBLE, slice.u, L.nfields));
+  PetscCall(write_parallel_dataset(f, "mass", H5T_NATIVE_DOUBLE, slice.mass));
+  PetscCall(write_parallel_dataset(f, "material", H5T_NATIVE_INT, slice.material, 1));
+  PetscCall(write_parallel_dataset(f, "id", H5T_NATIVE_INT, slice.id, 1));
+  std::string axes;
+  for (int d = 0; d < L.dim; ++d) axes += (d ? "," : "") + std::to_string(model.cell_axes()[d]);
+  const int stepno = (int)step, ntotal = slice.part->total;
+  write_parallel_attribute(f, "layout", L.signature());
+  write_parallel_attribute(f, "scene", scene);
+  write_parallel_attribute(f, "time", H5T_NATIVE_DOUBLE, &t);
+  write_parallel_attribute(f, "dt", H5T_NATIVE_DOUBLE, &dt);
+  write_parallel_attribute(f, "step", H5T_NATIVE_INT, &stepno);
+  write_parallel_attribute(f, "n_particles", H5T_NATIVE_INT, &ntotal);
+  write_parallel_attribute(f, "checksum", std::string(sum));
+  write_parallel_attribute(f, "cell_axes", axes);
+  PetscCall(agree_failure(f->comm, &f->status));
+  // On disk before the rename makes it the checkpoint (one fsync).
+  if (!f->status.failed) f->status.note(H5Fflush(f->file, H5F_SCOPE_GLOBAL) >= 0);
+  PetscCall(agree_failure(f->comm, &f->status));
+  PetscFunctionReturn(0);
+}
+
+// A failed checkpoint write: the temporary file is emptied first (on a full
+// disk HDF5 cannot close a file it cannot flush, and an unclosed file
+// crashes the HDF5 library at exit), then closed and removed.
+PetscErrorCode discard_checkpoint(ParallelFile *f, const std::string &tmp)
+{
+  PetscFunctionBeginUser;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(f->comm, &rank));
+  const bool emptied = rank == 0 && truncate(tmp.c_str(), 0) == 0; // fails when it was never created
+  (void)emptied;
+  PetscCallMPI(MPI_Barrier(f->comm));
+  PetscCall(close_parallel_file(f));
+  PetscCallMPI(MPI_Barrier(f->comm));
+  if (rank == 0) std::remove(tmp.c_str());
+  PetscFunctionReturn(0);
+}
+
 } // namespace
 
 PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
@@ -137,30 +159,26 @@ PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const Sp
   char sum[32];
   std::snprintf(sum, sizeof sum, "%016llx", hash);
   const std::string tmp = path + ".tmp";
-  PetscViewer viewer;
-  PetscCall(PetscViewerHDF5Open(comm, tmp.c_str(), FILE_MODE_WRITE, &viewer));
-  PetscCall(PetscViewerHDF5PushGroup(viewer, "/checkpoint"));
-  PetscCall(write_doubles(viewer, comm, "state", slice.u, n, L.nfields));
-  PetscCall(write_doubles(viewer, comm, "mass", slice.mass, n, 1));
-  PetscCall(write_ints(viewer, comm, "material", slice.material, n));
-  PetscCall(write_ints(viewer, comm, "id", slice.id, n));
-  const std::string layout = L.signature();
-  std::string axes;
-  for (int d = 0; d < L.dim; ++d) axes += (d ? "," : "") + std::to_string(model.cell_axes()[d]);
-  PetscInt ntotal = part.total;
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "layout", PETSC_STRING, layout.c_str()));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "scene", PETSC_STRING, scene.c_str()));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &t));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "dt", PETSC_REAL, &dt));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "step", PETSC_INT, &step));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "n_particles", PETSC_INT, &ntotal));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "checksum", PETSC_STRING, sum));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "cell_axes", PETSC_STRING, axes.c_str()));
-  PetscCall(PetscViewerHDF5PopGroup(viewer));
-  PetscCall(PetscViewerDestroy(&viewer)); // closes (and flushes) the file
-  if (rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
-    SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot rename checkpoint %s to %s", tmp.c_str(), path.c_str());
-  PetscCallMPI(MPI_Barrier(comm));
+  ParallelFile f;
+  PetscCall(open_parallel_file(comm, tmp, true, n, &f));
+  PetscCall(open_parallel_group(&f, "/checkpoint"));
+  PetscCall(write_checkpoint_contents(&f, model, slice, scene, t, step, dt, sum));
+  if (!f.status.failed) PetscCall(close_parallel_file(&f));
+  if (f.status.failed) {
+    const std::string reason = io_reason(f.status.err, tmp); // before discarding frees the space
+    PetscCall(discard_checkpoint(&f, tmp));
+    throw IoError("writing checkpoint '" + tmp + "' (step " + std::to_string(step) + "): " + reason +
+                  "; the half-written file was removed, the previous checkpoint '" + path + "' is intact");
+  }
+  IoStatus status;
+  errno = 0;
+  status.note(rank != 0 || std::rename(tmp.c_str(), path.c_str()) == 0);
+  PetscCall(agree_failure(comm, &status));
+  if (status.failed) {
+    if (rank == 0) std::remove(tmp.c_str());
+    throw IoError("renaming checkpoint '" + tmp + "' to '" + path + "': " + io_reason(status.err, path) +
+                  "; the previous checkpoint is intact");
+  }
   PetscFunctionReturn(0);
 }
 

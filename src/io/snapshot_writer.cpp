@@ -1,61 +1,33 @@
 #include "io/snapshot_writer.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <petscvec.h>
 #include <petscviewerhdf5.h>
+
+#include "io/io_error.hpp"
+#include "io/parallel_hdf5.hpp"
 
 namespace csph {
 
 namespace {
-// Writes one 1-D double dataset named `name` in the current group.
-PetscErrorCode write_field(PetscViewer viewer, Vec work, const char *name, const double *values)
+// Writes one 1-D double dataset named `name` in the open group.
+PetscErrorCode write_field(ParallelFile &o, const char *name, const double *values)
 {
-  PetscFunctionBeginUser;
-  PetscScalar *a;
-  PetscInt n;
-  PetscCall(VecGetLocalSize(work, &n));
-  PetscCall(VecGetArray(work, &a));
-  for (PetscInt i = 0; i < n; ++i) a[i] = values[i];
-  PetscCall(VecRestoreArray(work, &a));
-  PetscCall(PetscObjectSetName((PetscObject)work, name));
-  PetscCall(VecView(work, viewer));
-  PetscFunctionReturn(0);
+  return write_parallel_dataset(&o, name, H5T_NATIVE_DOUBLE, values);
 }
 
-// Writes a 1-D integer dataset of the global length in the current group;
+// Writes a 1-D integer dataset of the global length in the open group;
 // each rank writes its own contiguous slice.
-PetscErrorCode write_ints(PetscViewer viewer, MPI_Comm comm, const char *name, const int *values, int nlocal)
+PetscErrorCode write_ints(ParallelFile &o, const char *name, const int *values)
 {
-  PetscFunctionBeginUser;
-  hid_t file, group;
-  PetscCall(PetscViewerHDF5OpenGroup(viewer, NULL, &file, &group));
-  long long local = nlocal, offset = 0, total = 0;
-  PetscCallMPI(MPI_Exscan(&local, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm));
-  PetscCallMPI(MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, comm));
-  PetscMPIInt rank;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank == 0) offset = 0;
-  const hsize_t dims = (hsize_t)total, start = (hsize_t)offset, count = (hsize_t)local;
-  if (H5Lexists(group, name, H5P_DEFAULT) > 0) H5Ldelete(group, name, H5P_DEFAULT);
-  hid_t filespace = H5Screate_simple(1, &dims, NULL);
-  hid_t dset = H5Dcreate2(group, name, H5T_NATIVE_INT, filespace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (dset < 0) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot create dataset %s", name);
-  H5Sselect_hyperslab(filespace, H5S_SELECT_SET, &start, NULL, &count, NULL);
-  hid_t memspace = H5Screate_simple(1, &count, NULL);
-  hid_t transfer = H5Pcreate(H5P_DATASET_XFER); // collective MPI-IO: every rank takes part
-  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
-  herr_t status = H5Dwrite(dset, H5T_NATIVE_INT, memspace, filespace, transfer, values);
-  H5Pclose(transfer);
-  H5Sclose(memspace);
-  H5Sclose(filespace);
-  H5Dclose(dset);
-  H5Gclose(group);
-  if (status < 0) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot write dataset %s", name);
-  PetscFunctionReturn(0);
+  return write_parallel_dataset(&o, name, H5T_NATIVE_INT, values);
 }
 
 std::string group_name(PetscInt step)
@@ -89,6 +61,8 @@ PetscErrorCode SnapshotWriter::create(MPI_Comm comm, const std::string &path, co
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "options", PETSC_STRING, attrs.options.c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "material_names", PETSC_STRING, attrs.material_names.c_str()));
   PetscCall(PetscViewerDestroy(&viewer));
+  identity_ = file_identity(path_);
+  closed_size_ = file_size(path_);
   PetscFunctionReturn(0);
 }
 
@@ -142,6 +116,8 @@ PetscErrorCode SnapshotWriter::reopen(MPI_Comm comm, const std::string &path, co
     H5Gclose(group);
   }
   PetscCall(PetscViewerDestroy(&viewer));
+  identity_ = file_identity(path_);
+  closed_size_ = file_size(path_);
   last_step_ = step; // the restart state itself is the checkpoint's, not rewritten
   PetscFunctionReturn(0);
 }
@@ -154,12 +130,8 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &
   const Partition &part = *slice.part;
   const int n = part.count, nf = L.nfields; // this rank's block
   const double *u = slice.u;
-  PetscViewer viewer;
-  PetscCall(PetscViewerHDF5Open(comm_, path_.c_str(), FILE_MODE_APPEND, &viewer));
-  const std::string group = group_name(step);
-  PetscCall(PetscViewerHDF5PushGroup(viewer, group.c_str()));
-  Vec work;
-  PetscCall(VecCreateMPI(comm_, n, PETSC_DETERMINE, &work));
+  ParallelFile out;
+  PetscCall(open_snapshot(step, t, n, &out));
   std::vector<double> column(n);
   auto state_field = [&](int offset) {
     for (int i = 0; i < n; ++i) column[i] = u[std::size_t(nf) * i + offset];
@@ -168,43 +140,112 @@ PetscErrorCode SnapshotWriter::write(const SphModel &model, const NaturalSlice &
   fields_.clear();
   const auto coords = coordinate_names(L.geometry);
   for (int d = 0; d < L.dim; ++d) {
-    PetscCall(write_field(viewer, work, coords[d].c_str(), state_field(L.pos + d)));
+    PetscCall(write_field(out, coords[d].c_str(), state_field(L.pos + d)));
     fields_.push_back(coords[d]);
   }
   for (int d = 0; d < L.dim; ++d) {
     const std::string name = "v_" + coords[d];
-    PetscCall(write_field(viewer, work, name.c_str(), state_field(L.vel + d)));
+    PetscCall(write_field(out, name.c_str(), state_field(L.vel + d)));
     fields_.push_back(name);
   }
-  PetscCall(write_field(viewer, work, "rho", slice.rho));
-  PetscCall(write_field(viewer, work, "e", state_field(L.e)));
-  PetscCall(write_field(viewer, work, "p", slice.p));
-  PetscCall(write_field(viewer, work, "c", slice.c));
-  PetscCall(write_field(viewer, work, "mass", slice.mass));
+  PetscCall(write_field(out, "rho", slice.rho));
+  PetscCall(write_field(out, "e", state_field(L.e)));
+  PetscCall(write_field(out, "p", slice.p));
+  PetscCall(write_field(out, "c", slice.c));
+  PetscCall(write_field(out, "mass", slice.mass));
   for (const char *f : {"rho", "e", "p", "c", "mass"}) fields_.push_back(f);
   if (L.strength) {
-    PetscCall(write_field(viewer, work, "s_rr", state_field(L.s_rr)));
-    PetscCall(write_field(viewer, work, "s_zz", state_field(L.s_zz)));
-    PetscCall(write_field(viewer, work, "s_rz", state_field(L.s_rz)));
+    PetscCall(write_field(out, "s_rr", state_field(L.s_rr)));
+    PetscCall(write_field(out, "s_zz", state_field(L.s_zz)));
+    PetscCall(write_field(out, "s_rz", state_field(L.s_rz)));
     for (int i = 0; i < n; ++i) column[i] = -(u[std::size_t(nf) * i + L.s_rr] + u[std::size_t(nf) * i + L.s_zz]);
-    PetscCall(write_field(viewer, work, "s_tt", column.data()));
-    PetscCall(write_field(viewer, work, "eps_p", state_field(L.eps_p)));
+    PetscCall(write_field(out, "s_tt", column.data()));
+    PetscCall(write_field(out, "eps_p", state_field(L.eps_p)));
     for (const char *f : {"s_rr", "s_zz", "s_rz", "s_tt", "eps_p"}) fields_.push_back(f);
   }
-  PetscCall(VecDestroy(&work));
-  PetscCall(write_ints(viewer, comm_, "material", slice.material, n));
-  PetscCall(write_ints(viewer, comm_, "id", slice.id, n));
-  const PetscReal time = t;
-  const PetscInt stepno = step;
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "time", PETSC_REAL, &time));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "step", PETSC_INT, &stepno));
-  if (!note.empty()) PetscCall(PetscViewerHDF5WriteAttribute(viewer, NULL, "note", PETSC_STRING, note.c_str()));
-  PetscCall(PetscViewerHDF5PopGroup(viewer));
-  PetscCall(PetscViewerDestroy(&viewer));
+  PetscCall(write_ints(out, "material", slice.material));
+  PetscCall(write_ints(out, "id", slice.id));
+  const double time = t;
+  const int stepno = (int)step;
+  write_parallel_attribute(&out, "time", H5T_NATIVE_DOUBLE, &time);
+  write_parallel_attribute(&out, "step", H5T_NATIVE_INT, &stepno);
+  if (!note.empty()) write_parallel_attribute(&out, "note", note);
+  PetscCall(close_snapshot(&out, step, t));
   const PetscInt ntotal = part.total;
   written_.push_back({step, t, ntotal});
   last_step_ = step;
   PetscCall(write_xdmf());
+  PetscCall(check_index());
+  PetscFunctionReturn(0);
+}
+
+std::string SnapshotWriter::describe(PetscInt step, double t) const
+{
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "snapshot step %d (t = %g)", (int)step, t);
+  return buf;
+}
+
+// Opens the output for one snapshot (collectively, no PETSc viewer: its
+// flush after every dataset is an fsync, 20-30 ms a snapshot) and creates
+// the snapshot's group. The file must still be the one this run wrote.
+PetscErrorCode SnapshotWriter::open_snapshot(PetscInt step, double t, int nlocal, ParallelFile *o) const
+{
+  PetscFunctionBeginUser;
+  IoStatus replaced;
+  replaced.note(file_identity(path_) == identity_);
+  PetscCall(agree_failure(comm_, &replaced));
+  if (replaced.failed) {
+    const bool exists = !(file_identity(path_) == FileIdentity());
+    throw IoError("writing " + describe(step, t) + " to '" + path_ + "': " +
+                  (exists ? "the file was replaced under the run (another file has its name now)"
+                          : "the file was removed under the run (" + io_reason(ENOENT, path_) + ")"));
+  }
+  PetscCall(open_parallel_file(comm_, path_, false, nlocal, o));
+  if (o->status.failed) {
+    const std::string reason = io_reason(o->status.err, path_);
+    PetscCall(close_parallel_file(o));
+    throw IoError("opening '" + path_ + "' to write " + describe(step, t) + ": " + reason);
+  }
+  PetscCall(open_parallel_group(o, group_name(step)));
+  PetscFunctionReturn(0);
+}
+
+// Closes the snapshot. On a failure (any rank's, agreed; closing included)
+// the half-written group is removed before the file is closed, so the file
+// holds the earlier snapshots only, and the run stops with an IoError.
+PetscErrorCode SnapshotWriter::close_snapshot(ParallelFile *o, PetscInt step, double t)
+{
+  PetscFunctionBeginUser;
+  PetscCall(agree_failure(comm_, &o->status)); // the attributes' failures
+  if (!o->status.failed) PetscCall(close_parallel_file(o));
+  if (o->status.failed) {
+    const std::string reason = io_reason(o->status.err, path_); // before the space is freed
+    PetscCall(release_snapshot_space());
+    const bool removed = o->file >= 0 && H5Ldelete(o->file, group_name(step).c_str(), H5P_DEFAULT) >= 0;
+    if (o->file >= 0) PetscCall(close_parallel_file(o));
+    throw IoError("writing " + describe(step, t) + " to '" + path_ + "': " + reason + "; " +
+                  (removed ? "the half-written snapshot was removed" : "the half-written snapshot could not be removed") +
+                  ", the earlier ones are intact");
+  }
+  identity_ = file_identity(path_);
+  closed_size_ = file_size(path_);
+  PetscFunctionReturn(0);
+}
+
+// A failed snapshot: the file is cut back to its size before it (HDF5
+// writes the metadata of a snapshot when the file is closed, so what lies
+// past that size is this snapshot's data only). On a full disk this frees
+// the space HDF5 needs to close the file without the snapshot.
+PetscErrorCode SnapshotWriter::release_snapshot_space() const
+{
+  PetscFunctionBeginUser;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  if (rank == 0 && closed_size_ > 0 && file_size(path_) > closed_size_ && truncate(path_.c_str(), closed_size_) != 0) {
+    // the file is gone or not writable: closing will fail alike, and say so
+  }
+  PetscCallMPI(MPI_Barrier(comm_));
   PetscFunctionReturn(0);
 }
 
@@ -221,7 +262,7 @@ PetscErrorCode SnapshotWriter::write_xdmf() const
   const auto dot = xmf.rfind(".h5");
   xmf = (dot != std::string::npos ? xmf.substr(0, dot) : xmf) + ".xmf";
   std::string h5name = path_.substr(path_.find_last_of('/') == std::string::npos ? 0 : path_.find_last_of('/') + 1);
-  std::ofstream f(xmf);
+  std::ofstream f(xmf + ".tmp"); // renamed when whole: a full disk leaves the previous index
   f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
     << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   const auto coords = coordinate_names(geometry_);
@@ -250,6 +291,32 @@ PetscErrorCode SnapshotWriter::write_xdmf() const
     f << "   </Grid>\n";
   }
   f << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  finish_index(f, xmf);
+  PetscFunctionReturn(0);
+}
+
+void SnapshotWriter::finish_index(std::ofstream &f, const std::string &xmf) const
+{
+  const std::string tmp = xmf + ".tmp";
+  errno = 0;
+  f.close();
+  const bool ok = !f.fail() && std::rename(tmp.c_str(), xmf.c_str()) == 0;
+  index_status_.note(ok);
+  if (!ok) std::remove(tmp.c_str());
+}
+
+// The index is written on rank 0: its failure is agreed before the ranks go on.
+PetscErrorCode SnapshotWriter::check_index()
+{
+  PetscFunctionBeginUser;
+  PetscCall(agree_failure(comm_, &index_status_));
+  if (index_status_.failed) {
+    std::string xmf = path_;
+    const auto dot = xmf.rfind(".h5");
+    xmf = (dot != std::string::npos ? xmf.substr(0, dot) : xmf) + ".xmf";
+    throw IoError("writing the XDMF index '" + xmf + "': " + io_reason(index_status_.err, xmf) +
+                  "; the HDF5 output is intact");
+  }
   PetscFunctionReturn(0);
 }
 

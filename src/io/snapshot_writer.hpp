@@ -6,15 +6,19 @@
 //                          coordinates and velocities (r, z, v_r, v_z in rz), rho, e, p, c,
 //                          mass, material, id; strength scenes add s_rr, s_zz, s_rz, s_tt, eps_p
 #pragma once
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <petscsys.h>
 
 #include "app/partition.hpp"
+#include "io/io_error.hpp"
 #include "physics/sph_model.hpp"
 
 namespace csph {
+
+struct ParallelFile;
 
 struct OutputAttributes {
   std::string scene, options, material_names;
@@ -41,6 +45,19 @@ public:
 private:
   void attach(MPI_Comm comm, const std::string &path, const SphModel &model);
   PetscErrorCode write_xdmf() const;
+  // The file of one snapshot: opened (checked to be this run's file) with
+  // the snapshot's group, and closed; on a failure the half-written group
+  // is removed and IoError thrown (on every rank alike).
+  PetscErrorCode open_snapshot(PetscInt step, double t, int nlocal, ParallelFile *o) const;
+  PetscErrorCode close_snapshot(ParallelFile *o, PetscInt step, double t);
+  std::string describe(PetscInt step, double t) const;
+  // The index is written to a temporary name and renamed when whole.
+  void finish_index(std::ofstream &f, const std::string &xmf) const;
+  PetscErrorCode check_index();
+  PetscErrorCode release_snapshot_space() const;
+  FileIdentity identity_;              // the output file as this run last closed it
+  off_t closed_size_ = 0;              // and its size then
+  mutable IoStatus index_status_;      // rank 0's index write
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::string path_;
   struct Entry {
