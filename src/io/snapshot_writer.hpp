@@ -6,7 +6,6 @@
 //                          coordinates and velocities (r, z, v_r, v_z in rz), rho, e, p, c,
 //                          mass, material, id; strength scenes add s_rr, s_zz, s_rz, s_tt, eps_p
 #pragma once
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -51,13 +50,14 @@ private:
   PetscErrorCode open_snapshot(PetscInt step, double t, int nlocal, ParallelFile *o) const;
   PetscErrorCode close_snapshot(ParallelFile *o, PetscInt step, double t);
   std::string describe(PetscInt step, double t) const;
-  // The index is written to a temporary name and renamed when whole.
-  void finish_index(std::ofstream &f, const std::string &xmf) const;
+  // Writes the index text `text` to xmf: the part that changed since the last.
+  void update_index(const std::string &text, const std::string &xmf) const;
   PetscErrorCode check_index();
   PetscErrorCode release_snapshot_space() const;
   FileIdentity identity_;              // the output file as this run last closed it
   off_t closed_size_ = 0;              // and its size then
   mutable IoStatus index_status_;      // rank 0's index write
+  mutable std::string index_text_;     // and the text it wrote last
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::string path_;
   struct Entry {
