@@ -11,6 +11,7 @@ static const char help[] =
 
 #include <cstdio>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ static const char help[] =
 
 #include "app/config.hpp"
 #include "app/errors.hpp"
+#include "app/memory_estimate.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
 #include "io/io_error.hpp"
@@ -108,6 +110,18 @@ PetscErrorCode check_unused_options(const csph::RunConfig &cfg)
   PetscFunctionReturn(0);
 }
 
+// The start-up estimate, for the out-of-memory message.
+csph::MemoryEstimate memory_estimate;
+
+std::string out_of_memory()
+{
+  std::string s = "out of memory while " + csph::activity();
+  if (memory_estimate.peak > 0)
+    s += " (estimated peak " + csph::format_bytes(memory_estimate.peak) + " per rank, " +
+         csph::format_bytes(memory_estimate.available) + " available: " + memory_estimate.limit + ")";
+  return s;
+}
+
 PetscErrorCode run_csph(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
@@ -121,6 +135,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   csph::InitialParticles init;
   csph::Checkpoint ck;
   const bool restart = !cfg.out.restart.empty();
+  csph::set_activity(restart ? "reading the checkpoint" : "creating the particles");
   if (restart) {
     // Every rank reads the whole checkpoint and keeps its share (setup):
     // any number of ranks restarts from a checkpoint written on any number.
@@ -130,6 +145,11 @@ PetscErrorCode run_csph(MPI_Comm comm)
   } else {
     init = csph::make_particles(cfg.bodies, cfg.layout, cfg.physics.h, cfg.material_names(), cfg.physics);
   }
+  // Known before it is needed: refused here, before the model and the TS allocate.
+  PetscCall(csph::estimate_memory(comm, (long)init.constants.mass.size(), cfg.layout.nfields, omp_get_max_threads(),
+                                  &memory_estimate));
+  PetscCall(csph::check_memory(memory_estimate));
+  csph::set_activity("setting up the model and the time integrator");
   csph::SphModel model(cfg.physics, cfg.layout, cfg.materials, init.constants);
   if (restart && ck.cell_axes[0] >= 0) model.set_cell_axes(ck.cell_axes); // the order of the sums continues
 
@@ -153,6 +173,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
     if (!probe) throw csph::UserError("-csph_checkpoint: cannot write '" + tmp + "'");
     probe.close();
     std::remove(tmp.c_str());
+    PetscCall(csph::warn_if_checkpoint_will_not_fit(comm, cfg.out.checkpoint, integrator.total_particles(), cfg.layout.nfields));
   }
 
   {
@@ -184,6 +205,10 @@ PetscErrorCode run_csph(MPI_Comm comm)
       PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
                             csph::kernel::ring_table().measured_max_relative_error()));
   }
+  PetscCall(PetscPrintf(comm, "csph: memory: about %s per rank estimated (%.0f bytes per particle on one rank), %s available (%s)\n",
+                        csph::format_bytes(memory_estimate.peak).c_str(), memory_estimate.per_particle,
+                        csph::format_bytes(memory_estimate.available).c_str(), memory_estimate.limit.c_str()));
+  csph::set_activity("time stepping");
   const double t0 = MPI_Wtime();
   PetscCall(integrator.run());
   const double wall = MPI_Wtime() - t0;
@@ -220,7 +245,10 @@ int main(int argc, char **argv)
   int status = 0;
   try {
     ierr = run_csph(PETSC_COMM_WORLD);
-    if (ierr) {
+    if (ierr == PETSC_ERR_MEM) {
+      PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
+      status = 5;
+    } else if (ierr) {
       const char *text = nullptr;
       char *specific = nullptr;
       PetscErrorMessage(ierr, &text, &specific);
@@ -237,6 +265,12 @@ int main(int argc, char **argv)
   } catch (const csph::IoError &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 4;
+  } catch (const csph::MemoryError &e) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
+    status = 5;
+  } catch (const std::bad_alloc &) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
+    status = 5;
   } catch (const std::exception &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 1;

@@ -18,4 +18,11 @@ public:
   explicit RunStopped(const std::string &what) : std::runtime_error(what) {}
 };
 
+// Not enough memory: refused at start-up from the estimate, or an
+// allocation failed later. Exit status 5.
+class MemoryError : public std::runtime_error {
+public:
+  explicit MemoryError(const std::string &what) : std::runtime_error(what) {}
+};
+
 } // namespace csph

@@ -179,6 +179,23 @@ PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const Sp
     throw IoError("renaming checkpoint '" + tmp + "' to '" + path + "': " + io_reason(status.err, path) +
                   "; the previous checkpoint is intact");
   }
+  PetscCall(warn_if_checkpoint_will_not_fit(comm, path, (long)part.total, L.nfields));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode warn_if_checkpoint_will_not_fit(MPI_Comm comm, const std::string &path, long n_particles, int nfields)
+{
+  PetscFunctionBeginUser;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank != 0) PetscFunctionReturn(0);
+  // state, mass, material, id, and HDF5's headers
+  const double needed = double(n_particles) * (8.0 * nfields + 16.0) + 64e3, free = free_bytes(path);
+  if (free >= 0 && free < needed)
+    PetscCall(PetscFPrintf(PETSC_COMM_SELF, PETSC_STDERR,
+                           "csph: warning: the next checkpoint '%s' needs about %.1f MB, its file system has %.1f MB free: "
+                           "it will fail unless space is freed\n",
+                           path.c_str(), needed / 1e6, free / 1e6));
   PetscFunctionReturn(0);
 }
 

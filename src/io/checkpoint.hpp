@@ -39,6 +39,12 @@ struct Checkpoint {
 PetscErrorCode write_checkpoint(MPI_Comm comm, const std::string &path, const SphModel &model, const NaturalSlice &slice,
                                 const std::string &scene, double t, PetscInt step, double dt);
 
+// Warns (one line, rank 0) when the file system of `path` has less free
+// space than a checkpoint of n_particles x nfields needs (where it reports
+// its free space): before the first checkpoint and after each, so the user
+// can act before the next write fails. Collective.
+PetscErrorCode warn_if_checkpoint_will_not_fit(MPI_Comm comm, const std::string &path, long n_particles, int nfields);
+
 // Reads and verifies a checkpoint; throws UserError naming -csph_restart on
 // anything wrong (missing, not HDF5, truncated, wrong layout or scene, bad checksum).
 // With comm = PETSC_COMM_SELF each rank reads the whole state (any number of
