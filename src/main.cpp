@@ -17,6 +17,7 @@ static const char help[] =
 #include <vector>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <omp.h>
 #include <hdf5.h>
@@ -274,6 +275,11 @@ int main(int argc, char **argv)
   } catch (const std::exception &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 1;
+  }
+  if (status != 0 && csph::hdf5_file_left_open()) { // see hdf5_file_left_open: the message is out, the files written are whole
+    std::fflush(stdout);
+    std::fflush(stderr);
+    _exit(status);
   }
   PetscFinalize();
   return status;

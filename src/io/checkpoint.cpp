@@ -190,7 +190,7 @@ PetscErrorCode warn_if_checkpoint_will_not_fit(MPI_Comm comm, const std::string 
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank != 0) PetscFunctionReturn(0);
   // state, mass, material, id, and HDF5's headers
-  const double needed = double(n_particles) * (8.0 * nfields + 16.0) + 64e3, free = free_bytes(path);
+  const double needed = double(n_particles) * (8.0 * nfields + 16.0) + 8e3, free = free_bytes(path);
   if (free >= 0 && free < needed)
     PetscCall(PetscFPrintf(PETSC_COMM_SELF, PETSC_STDERR,
                            "csph: warning: the next checkpoint '%s' needs about %.1f MB, its file system has %.1f MB free: "

@@ -77,6 +77,8 @@ bool close_hdf5_file(hid_t file)
   return H5Fclose(file) >= 0;
 }
 
+bool hdf5_file_left_open() { return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE) > 0; }
+
 void prefer_romio() { setenv("OMPI_MCA_io", "romio321", 0); }
 
 double free_bytes(const std::string &path)

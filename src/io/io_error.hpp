@@ -64,6 +64,12 @@ off_t file_size(const std::string &path);
 // False when the file could not be closed.
 bool close_hdf5_file(hid_t file);
 
+// True when an HDF5 file is still open: only after a failure HDF5 could not
+// close it from (a full disk: it cannot write the file's metadata). The
+// HDF5 library would crash closing it again in MPI_Finalize, so the caller
+// exits without finalizing.
+bool hdf5_file_left_open();
+
 // Before MPI_Init: Open MPI's MPI-IO is ROMIO unless the user chose
 // (OMPI_MCA_io). Its default, ompio, prints a line of its own for every
 // failed write and leaves errno to chance; ROMIO keeps errno and reports

@@ -194,6 +194,21 @@ for ranks in (1, 2):
         C.check(n > 1, "%s: the %d snapshots written are readable" % (name, n))
         restart_matches("full_checkpoint_%d" % ranks, ck, REF)
 
+# ---- 2b. the free-space warning: a checkpoint that will not fit is announced
+# (at start-up and after each checkpoint) before its write fails
+name = "free-space warning before a checkpoint"
+with Tmpfs("no_room", "100k") as fs:
+    if not fs.ok:
+        skip(name, fs.why)
+    else:
+        p = run(name, SCENE + ["-csph_output", path("no_room.h5"), "-csph_checkpoint", os.path.join(fs.dir, "ck.h5")])
+        lines = csph_lines(p.stderr)  # the first checkpoint fits, the second does not: warned after the first
+        C.check(len(lines) == 2 and re.match(r"csph: warning: the next checkpoint '.*ck\.h5' needs about [\d.]+ MB, its file "
+                                             r"system has [\d.]+ MB free", lines[0]) is not None,
+                "%s: one warning line, after the first checkpoint, before the write that fails" % name)
+        C.check(p.returncode == 4 and "No space left on device" in lines[-1],
+                "%s: the write then fails with exit status 4 (got %d)" % (name, p.returncode))
+
 # ---- 3. the output's directory removed mid-run; the output file replaced
 # mid-run; the output's file system remounted read-only mid-run
 
