@@ -67,15 +67,25 @@ def run(name, args, ranks=1, timeout=120, prefix=()):
 
 
 def snapshots_readable(h5):
-    """Every snapshot of the file with every dataset read back: (count, last time)."""
-    with h5py.File(h5, "r") as f:
-        keys = sorted(f["snapshots"])
-        n = 0
-        for k in keys:
-            g = f["snapshots"][k]
-            for d in g:
-                n += g[d][()].size
-        return len(keys), float(f["snapshots"][keys[-1]].attrs["time"]), sorted(f["snapshots"][keys[-1]])
+    """Every snapshot of the file with every dataset read back: (count, last
+    time, last snapshot's datasets); (0, -1, []) when the file cannot be
+    read or a snapshot is incomplete (no time attribute, a dataset missing
+    or unreadable)."""
+    try:
+        with h5py.File(h5, "r") as f:
+            keys = sorted(f["snapshots"])
+            first = sorted(f["snapshots"][keys[0]])
+            for k in keys:
+                g = f["snapshots"][k]
+                if sorted(g) != first or "time" not in g.attrs:
+                    print("  snapshot %s is incomplete: %s" % (k, sorted(g)))
+                    return 0, -1.0, []
+                for d in g:
+                    g[d][()]
+            return len(keys), float(f["snapshots"][keys[-1]].attrs["time"]), sorted(f["snapshots"][keys[-1]])
+    except (OSError, KeyError, IndexError) as e:
+        print("  %s: unreadable (%s)" % (h5, e))
+        return 0, -1.0, []
 
 
 def final_snapshot(h5):
@@ -91,9 +101,13 @@ def restart_matches(name, checkpoint, reference, scene=SCENE):
     d = path(name + "_restart")
     os.makedirs(d, exist_ok=True)
     ck = os.path.join(d, "restart_from.h5")
-    shutil.copy(checkpoint, ck)
-    with h5py.File(ck, "r") as f:
-        step = int(f["checkpoint"].attrs["step"])
+    try:
+        shutil.copy(checkpoint, ck)
+        with h5py.File(ck, "r") as f:
+            step = int(f["checkpoint"].attrs["step"])
+    except (OSError, KeyError) as e:
+        C.check(False, "%s: the checkpoint %s is readable (%s)" % (name, checkpoint, e))
+        return
     p = run(name + ": restart", scene + ["-csph_restart", ck, "-csph_output", os.path.join(d, "out.h5"),
                                          "-csph_checkpoint", os.path.join(d, "ck.h5")])
     if p.returncode != 0:
@@ -166,10 +180,11 @@ with Tmpfs("full_snapshot", "1000k") as fs:
         C.check(n > 1 and last_t < failed_t and "rho" in fields and "id" in fields,
                 "%s: the %d earlier snapshots are readable with every dataset, the failed one (t = %g) is gone"
                 % (name, n, failed_t))
-        with h5py.File(REF, "r") as f, h5py.File(out, "r") as g:
-            k = sorted(g["snapshots"])[-1]
-            C.check(all(f["snapshots"][k][d][()].tobytes() == g["snapshots"][k][d][()].tobytes() for d in f["snapshots"][k]),
-                    "%s: the last snapshot kept equals the uninterrupted run's bitwise" % name)
+        if n > 0:
+            with h5py.File(REF, "r") as f, h5py.File(out, "r") as g:
+                k = sorted(g["snapshots"])[-1]
+                C.check(all(f["snapshots"][k][d][()].tobytes() == g["snapshots"][k][d][()].tobytes()
+                            for d in f["snapshots"][k]), "%s: the last snapshot kept equals the uninterrupted run's bitwise" % name)
 
 # ---- 2. the disk fills during a checkpoint (1 and 2 ranks)
 for ranks in (1, 2):
@@ -292,7 +307,8 @@ else:
     while not os.path.exists(ck) and proc.poll() is None and time.time() < deadline:
         time.sleep(0.002)
     children = open("/proc/%d/task/%d/children" % (proc.pid, proc.pid)).read().split() if proc.poll() is None else []
-    victims = [int(c) for c in children if os.path.basename(os.readlink("/proc/%s/exe" % c)) == "csph"]
+    binary = os.path.realpath(csph_run.BIN)
+    victims = [int(c) for c in children if os.path.realpath("/proc/%s/exe" % c) == binary]
     t = time.time()
     if victims:
         os.kill(victims[-1], signal.SIGKILL)
@@ -345,9 +361,13 @@ for sig in (signal.SIGKILL, signal.SIGTERM):
     C.check(proc.returncode != 0, "%s: the run ended with a non-zero status (%d)" % (name, proc.returncode))
     if sig == signal.SIGKILL:
         C.check(mid_write, "%s: the kill landed in a checkpoint write (ck.h5.tmp left half-written)" % name)
-    with h5py.File(ck, "r") as f:
-        g = f["checkpoint"]
-        whole = g["state"].shape[0] == g.attrs["n_particles"]
+    try:
+        with h5py.File(ck, "r") as f:
+            g = f["checkpoint"]
+            whole = g["state"].shape[0] == g.attrs["n_particles"]
+    except (OSError, KeyError) as e:
+        print("  %s: unreadable (%s)" % (ck, e))
+        whole = False
     C.check(whole, "%s: the checkpoint file is whole" % name)
     restart_matches("sig_" + sig.name, ck, big_ref, BIG)
 
