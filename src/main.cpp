@@ -9,6 +9,7 @@ static const char help[] =
   "Parallel: -csph_threads N (OpenMP) and/or mpiexec -n R csph ...; the answer is the same\n"
   "bit for bit on any number of threads and ranks, and a checkpoint restarts on any.\n\n";
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <new>
@@ -188,8 +189,19 @@ PetscErrorCode run_csph(MPI_Comm comm)
   std::string names;
   for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
   const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names};
-  if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step));
-  else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
+  errno = 0;
+  csph::IoStatus opened;
+  opened.note((restart ? integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step)
+                       : integrator.writer().create(comm, cfg.out.output, model, attrs)) == 0);
+  PetscCall(csph::agree_failure(comm, &opened));
+  if (opened.failed) {
+    const std::string reason = csph::io_reason(opened.err, cfg.out.output);
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!restart && rank == 0) std::remove(cfg.out.output.c_str()); // this run's, half-created
+    throw csph::IoError(std::string(restart ? "reopening" : "creating") + " the output '" + cfg.out.output + "': " + reason +
+                        (restart ? "; it holds the snapshots written before" : "; removed"));
+  }
 
   PetscMPIInt ranks;
   PetscCallMPI(MPI_Comm_size(comm, &ranks));
