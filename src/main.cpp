@@ -124,6 +124,24 @@ std::string out_of_memory()
   return s;
 }
 
+// An allocation failed, on this rank (the others may be waiting for it in a
+// collective call): on one rank the message and exit status 5; on several
+// the rank says it itself and aborts the job with status 5.
+int report_out_of_memory()
+{
+  PetscMPIInt size = 1, rank = 0;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (size == 1) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
+    return 5;
+  }
+  std::fprintf(stderr, "csph: error: %s on rank %d\n", out_of_memory().c_str(), (int)rank);
+  std::fflush(stderr);
+  MPI_Abort(PETSC_COMM_WORLD, 5);
+  return 5;
+}
+
 PetscErrorCode run_csph(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
@@ -259,8 +277,7 @@ int main(int argc, char **argv)
   try {
     ierr = run_csph(PETSC_COMM_WORLD);
     if (ierr == PETSC_ERR_MEM) {
-      PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
-      status = 5;
+      status = report_out_of_memory();
     } else if (ierr) {
       const char *text = nullptr;
       char *specific = nullptr;
@@ -282,8 +299,7 @@ int main(int argc, char **argv)
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 5;
   } catch (const std::bad_alloc &) {
-    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
-    status = 5;
+    status = report_out_of_memory();
   } catch (const std::exception &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 1;
