@@ -252,7 +252,14 @@ with Tmpfs("readonly", "20m") as fs:
         skip(name, fs.why)
     else:
         out, ck = os.path.join(fs.dir, "out.h5"), path("readonly_ck.h5")
-        status, err = run_and_act(name, out, ck, lambda: subprocess.run(["mount", "-o", "remount,ro", fs.dir]))
+        def remount_read_only():
+            # EBUSY while csph holds a file open for writing (during a snapshot): retry
+            for _ in range(2000):
+                if subprocess.run(["mount", "-o", "remount,ro", fs.dir], capture_output=True).returncode == 0:
+                    return
+                time.sleep(0.001)
+            print("  could not remount %s read-only" % fs.dir)
+        status, err = run_and_act(name, out, ck, remount_read_only)
         C.check(status == 4, "%s: exit status 4 (got %d)" % (name, status))
         one_error_line(name, err, r"opening '.*out\.h5' to write snapshot step \d+ \(t = [\d.]+\): Read-only file system")
         n, last_t, _ = snapshots_readable(out)
