@@ -12,13 +12,16 @@ static const char help[] =
   "Parallel: -csph_threads N (OpenMP) and/or mpiexec -n R csph ...; the answer is the same\n"
   "bit for bit on any number of threads and ranks, and a checkpoint restarts on any.\n\n";
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <omp.h>
 #include <hdf5.h>
@@ -31,8 +34,10 @@ static const char help[] =
 #include "errors.hpp"
 #include "integrate/interrupt.hpp"
 #include "app/version.hpp"
+#include "app/memory_estimate.hpp"
 #include "integrate/integrator.hpp"
 #include "io/checkpoint.hpp"
+#include "io/io_error.hpp"
 #include "kernel/ring_bessel.hpp"
 #include "physics/sph_model.hpp"
 #include "scene/scene.hpp"
@@ -80,6 +85,36 @@ PetscErrorCode restore_run_options(std::vector<std::string> *warnings, int *rest
   PetscFunctionReturn(0);
 }
 
+// The start-up estimate, for the out-of-memory message.
+csph::MemoryEstimate memory_estimate;
+
+std::string out_of_memory()
+{
+  std::string s = "out of memory while " + csph::activity();
+  if (memory_estimate.peak > 0)
+    s += " (estimated peak " + csph::format_bytes(memory_estimate.peak) + " per rank, " +
+         csph::format_bytes(memory_estimate.available) + " available: " + memory_estimate.limit + ")";
+  return s;
+}
+
+// An allocation failed, on this rank (the others may be waiting for it in a
+// collective call): on one rank the message and exit status 5; on several
+// the rank says it itself and aborts the job with status 5.
+int report_out_of_memory()
+{
+  PetscMPIInt size = 1, rank = 0;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (size == 1) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", out_of_memory().c_str());
+    return 5;
+  }
+  std::fprintf(stderr, "csph: error: %s on rank %d\n", out_of_memory().c_str(), (int)rank);
+  std::fflush(stderr);
+  MPI_Abort(PETSC_COMM_WORLD, 5);
+  return 5;
+}
+
 PetscErrorCode run_csph(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
@@ -100,6 +135,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
   csph::InitialParticles init;
   csph::Checkpoint ck;
   const bool restart = !cfg.out.restart.empty();
+  csph::set_activity(restart ? "reading the checkpoint" : "creating the particles");
   if (restart) {
     // Every rank reads the whole checkpoint and keeps its share (setup):
     // any number of ranks restarts from a checkpoint written on any number.
@@ -110,6 +146,11 @@ PetscErrorCode run_csph(MPI_Comm comm)
   } else {
     init = csph::make_particles(cfg.bodies, cfg.layout, cfg.physics.h, cfg.material_names(), cfg.physics);
   }
+  // Known before it is needed: refused here, before the model and the TS allocate.
+  PetscCall(csph::estimate_memory(comm, (long)init.constants.mass.size(), cfg.layout.nfields, omp_get_max_threads(),
+                                  &memory_estimate));
+  PetscCall(csph::check_memory(memory_estimate));
+  csph::set_activity("setting up the model and the time integrator");
   csph::SphModel model(cfg.physics, cfg.layout, cfg.materials, init.constants);
   if (restart && ck.cell_axes[0] >= 0) model.set_cell_axes(ck.cell_axes); // the order of the sums continues
 
@@ -131,6 +172,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
     if (!probe) throw csph::UserError("-csph_checkpoint: cannot write '" + tmp + "'");
     probe.close();
     std::remove(tmp.c_str());
+    PetscCall(csph::warn_if_checkpoint_will_not_fit(comm, cfg.out.checkpoint, integrator.total_particles(), cfg.layout.nfields));
   }
 
   {
@@ -144,8 +186,19 @@ PetscErrorCode run_csph(MPI_Comm comm)
   std::string names;
   for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
   const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names, cfg.material_parameters(), csph::csph_version()};
-  if (restart) PetscCall(integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step));
-  else PetscCall(integrator.writer().create(comm, cfg.out.output, model, attrs));
+  errno = 0;
+  csph::IoStatus opened;
+  opened.note((restart ? integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step)
+                       : integrator.writer().create(comm, cfg.out.output, model, attrs)) == 0);
+  PetscCall(csph::agree_failure(comm, &opened));
+  if (opened.failed) {
+    const std::string reason = csph::io_reason(opened.err, cfg.out.output);
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!restart && rank == 0) std::remove(cfg.out.output.c_str()); // this run's, half-created
+    throw csph::IoError(std::string(restart ? "reopening" : "creating") + " the output '" + cfg.out.output + "': " + reason +
+                        (restart ? "; it holds the snapshots written before" : "; removed"));
+  }
 
   PetscMPIInt ranks;
   PetscCallMPI(MPI_Comm_size(comm, &ranks));
@@ -162,6 +215,10 @@ PetscErrorCode run_csph(MPI_Comm comm)
       PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
                             csph::kernel::ring_table().measured_max_relative_error()));
   }
+  PetscCall(PetscPrintf(comm, "csph: memory: about %s per rank estimated (%.0f bytes per particle on one rank), %s available (%s)\n",
+                        csph::format_bytes(memory_estimate.peak).c_str(), memory_estimate.per_particle,
+                        csph::format_bytes(memory_estimate.available).c_str(), memory_estimate.limit.c_str()));
+  csph::set_activity("time stepping");
   if (restart)
     PetscCall(PetscPrintf(comm, "csph: restart from %s at t = %g, step %d (%d options from the checkpoint)\n", cfg.out.restart.c_str(),
                           restart_time, (int)restart_step, restored));
@@ -192,18 +249,21 @@ PetscErrorCode run_csph(MPI_Comm comm)
 int main(int argc, char **argv)
 {
   if (!csph::check_options_files(argc, argv, &options_files)) return 2;
+  csph::prefer_romio();
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
-  PetscBool traceback = PETSC_FALSE;
+  PetscBool traceback = PETSC_FALSE, hdf5_errors = PETSC_FALSE;
   PetscOptionsGetBool(NULL, NULL, "-csph_traceback", &traceback, NULL);
-  if (!traceback) {
-    PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+  PetscOptionsGetBool(NULL, NULL, "-csph_hdf5_errors", &hdf5_errors, NULL);
+  if (!traceback) PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+  if (!traceback && !hdf5_errors)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); // HDF5's own error stacks: our message says it in one line
-  }
   int status = 0;
   try {
     ierr = run_csph(PETSC_COMM_WORLD);
-    if (ierr) {
+    if (ierr == PETSC_ERR_MEM) {
+      status = report_out_of_memory();
+    } else if (ierr) {
       const char *text = nullptr;
       char *specific = nullptr;
       PetscErrorMessage(ierr, &text, &specific);
@@ -220,9 +280,22 @@ int main(int argc, char **argv)
   } catch (const csph::RunStopped &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: stopped: %s (last good state written)\n", e.what());
     status = 3;
+  } catch (const csph::IoError &e) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
+    status = 4;
+  } catch (const csph::MemoryError &e) {
+    PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
+    status = 5;
+  } catch (const std::bad_alloc &) {
+    status = report_out_of_memory();
   } catch (const std::exception &e) {
     PetscFPrintf(PETSC_COMM_WORLD, PETSC_STDERR, "csph: error: %s\n", e.what());
     status = 1;
+  }
+  if (status != 0 && csph::hdf5_file_left_open()) { // see hdf5_file_left_open: the message is out, the files written are whole
+    std::fflush(stdout);
+    std::fflush(stderr);
+    _exit(status);
   }
   PetscFinalize();
   return status;

@@ -238,6 +238,9 @@ PetscErrorCode read_output(MPI_Comm comm, OutputControl *out, Choices *c)
   PetscCall(PetscOptionsName("-csph_monitor_conservation", "Totals: mass, axial momentum, kinetic + internal energy, relative changes", "csph", &flag));
   PetscCall(string_option(PetscOptionsObject, "-csph_unused_options", "An option no one read (misspelt, e.g. -ts_tpye): error (stop at start-up) or warn", &out->unused_options));
   PetscCall(PetscOptionsName("-csph_traceback", "On an error, PETSc's full trace instead of one line", "csph", &flag));
+  PetscCall(PetscOptionsName("-csph_hdf5_errors", "On an I/O failure, HDF5's own error stack too (off: one line naming the file and the reason)", "csph", &flag));
+  PetscBool memory_check = PETSC_TRUE;
+  PetscCall(PetscOptionsBool("-csph_memory_check", "Refuse a run whose estimated peak memory exceeds what is available (physical memory, ulimit -v / -d)", "csph", memory_check, &memory_check, NULL));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }

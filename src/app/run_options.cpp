@@ -35,6 +35,7 @@ bool run_control(const std::string &name)
 {
   return name == "-csph_output" || name == "-csph_checkpoint" || name == "-csph_checkpoint_keep" || name == "-csph_restart" ||
          name == "-csph_threads" || name == "-csph_progress_interval" || name == "-csph_traceback" || name == "-csph_unused_options" ||
+         name == "-csph_memory_check" || name == "-csph_hdf5_errors" ||
          name == "-ts_max_time" || name == "-ts_max_steps" || name == "-csph_materials_file" ||
          starts_with_any(name, {"-csph_monitor", "-ts_monitor", "-help"}) || read_later(name);
 }

@@ -12,12 +12,14 @@
 //   /snapshots/NNNNNNNN/deviatoric_stress  N x 6  strength scenes: (s_rr, s_zz, s_tt, s_rz, 0, 0),
 //                                                  ParaView's Tensor6 order (XX, YY, ZZ, XY,
 //                                                  YZ, XZ) with x = r, y = z, z = theta
-//   /xdmf/polyvertex_N                     N x 1  0 .. N-1 (one shared by every snapshot)
+//   /xdmf/polyvertex_N                     N x 1  0 .. N-1 (int; one shared by every snapshot)
+//
+// Only the data and the text: io/snapshot_writer.cpp writes them.
 #pragma once
 #include <string>
 #include <vector>
 
-#include <petscviewer.h>
+#include <petscsys.h>
 
 #include "app/partition.hpp"
 #include "physics/layout.hpp"
@@ -38,15 +40,19 @@ struct XdmfFields {
   bool stress = false;
 };
 
-// Writes the snapshot's multi-component arrays into the viewer's current
-// group (collectively; each rank its block of the natural order) and the
-// shared connectivity if the file has none of this length yet.
-PetscErrorCode write_xdmf_arrays(PetscViewer viewer, MPI_Comm comm, const StateLayout &L, const NaturalSlice &slice);
+// This rank's block (n x 3, row-major) of the state's positions or
+// velocities (offset L.pos or L.vel), the missing components zero.
+std::vector<double> xdmf_vectors(const StateLayout &L, const NaturalSlice &slice, int offset);
+// This rank's block (n x 6) of the deviatoric stress as a Tensor6.
+std::vector<double> xdmf_stress6(const StateLayout &L, const NaturalSlice &slice);
+// The connectivity dataset of N particles, a path from the root.
+std::string xdmf_connectivity_path(PetscInt n);
 
-// The .xmf beside `h5_path` (its .h5 replaced by .xmf): every snapshot of
-// `steps`, the arrays of `fields`, material and id as integers.  Rank 0
-// writes it.
-PetscErrorCode write_xdmf_index(MPI_Comm comm, const std::string &h5_path, const std::vector<XdmfStep> &steps,
-                                const XdmfFields &fields);
+// The .xmf beside `h5_path` (its .h5 replaced by .xmf), and the .h5's name
+// relative to the .xmf's folder (the same folder: its bare name).
+void xdmf_index_names(const std::string &h5_path, std::string *xmf, std::string *h5_name);
+// One snapshot's grid of the index, and the whole index around the grids.
+std::string xdmf_grid(const std::string &h5_name, const XdmfStep &e, const XdmfFields &fields);
+std::string xdmf_index(const std::string &grids);
 
 } // namespace csph
