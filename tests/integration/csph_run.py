@@ -31,12 +31,24 @@ def mpiexec(ranks):
     return [os.environ.get("MPIEXEC", "mpiexec"), "--oversubscribe", "-n", str(ranks)]
 
 
+def singleton_mpi_env():
+    """Open MPI settings for a one-rank run without mpiexec: its singleton
+    start-up otherwise spawns a daemon (0.5-1 s a run; most of a short run's
+    wall time) and hwloc probes for X displays. Ignored by other MPI
+    implementations; the caller's environment overrides them."""
+    return {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1",
+            "HWLOC_COMPONENTS": "-gl"}
+
+
 def run(args, timeout=600, check=True, env=None, ranks=1):
     """Runs csph with the given arguments (on `ranks` MPI ranks through
     mpiexec when ranks > 1); returns (returncode, stdout, stderr, seconds)."""
     e = dict(os.environ)
     e.setdefault("OMP_NUM_THREADS", "1")
     e.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    if ranks == 1:
+        for k, v in singleton_mpi_env().items():
+            e.setdefault(k, v)
     if ranks > 1:
         e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
         e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
@@ -63,6 +75,32 @@ def work_dir(name):
     else:
         with tempfile.TemporaryDirectory(prefix="csph_%s_" % name) as path:
             yield path
+
+
+def snapshot_datasets(path):
+    """{snapshot: {dataset: bytes, "attrs": the snapshot's attributes}} of a csph output file."""
+    import h5py
+    out = {}
+    with h5py.File(path, "r") as f:
+        for s, g in f["snapshots"].items():
+            out[s] = {k: g[k][()].tobytes() for k in g}
+            out[s]["attrs"] = repr(sorted((k, repr(v)) for k, v in g.attrs.items()))
+    return out
+
+
+def same_snapshots(a, b):
+    """Compares every dataset (and the attributes) of every snapshot of two
+    output files byte for byte: (all equal, number compared, what differs)."""
+    A, B = snapshot_datasets(a), snapshot_datasets(b)
+    if sorted(A) != sorted(B):
+        return False, 0, "snapshots %s vs %s" % (sorted(A), sorted(B))
+    n, diff = 0, []
+    for s in A:
+        for k in A[s]:
+            n += 1
+            if A[s][k] != B[s].get(k):
+                diff.append("%s/%s" % (s, k))
+    return not diff, n, ", ".join(diff[:5])
 
 
 class Checks:

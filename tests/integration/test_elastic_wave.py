@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # labels: integration;strength
 # timeout: 600
-"""An elastic compressive wave travels at sqrt((K + 4 mu/3)/rho) within 5%.
+"""An elastic compressive wave travels at sqrt((K + 4 mu/3)/rho) within 1.5%.
 
 options/elastic-wave-al.opts: a flyer plate hits a plate of Table I aluminium
 at 0.05 km/s (elastic). Near the axis (r < 0.5 cm, before the lateral
@@ -59,7 +59,12 @@ times, fronts = np.array(times), np.array(fronts)
 C.check(len(times) >= 8, "wave front found in %d snapshots" % len(times))
 speed, offset = np.polyfit(times, fronts, 1)
 print("front depth (cm) vs t (us):", ", ".join("%.2f:%.3f" % tf for tf in zip(times, fronts)))
-C.check(abs(speed / c_L - 1) < 0.05, "wave speed %.4f cm/us vs sqrt((K + 4mu/3)/rho) = %.4f (%.2f%%)"
+# Measured -0.26% (2026-12-16). Bound 1.5% (the issue's figure, ~6x the
+# measured rather than 10x), set by what the test must tell apart: a shear
+# modulus wrong by 20% moves c_L by 3% (4 mu/3 is 30% of K + 4 mu/3, and
+# c_L goes as its square root), the bulk wave is 17% slower; reading the
+# front from 0.025 cm bins over 2 cm of travel costs ~0.5%.
+C.check(abs(speed / c_L - 1) < 0.015, "wave speed %.4f cm/us vs sqrt((K + 4mu/3)/rho) = %.4f (%.2f%%)"
         % (speed, c_L, 100 * (speed / c_L - 1)))
 c_bulk = np.sqrt(K / rho0)
 C.check(abs(speed - c_bulk) > 0.1 * c_bulk, "and it is not the bulk speed %.4f (strength is active)" % c_bulk)

@@ -4,8 +4,7 @@
 """Stability at the extremes of the physics and the resolution.
 
 - A 20 km/s copper-on-aluminium impact (reduced resolution) runs to its end
-  with mass exact and energy within 1%, or stops with a detector's message
-  (exit 3) naming what, where and when — never a crash or garbage.
+  with mass exact and energy within 1% (a detector stopping it fails).
 - h large against the body: the spherical Noh with a handful of tori
   (h = 40, radius 100) and the 1D Noh with 5 shells run and stay sane.
 - Every detector stops the run with its message and the last good state:
@@ -37,14 +36,17 @@ out = os.path.join(csph_run.WORK, "extreme_20kms.h5")
 code, stdout, stderr, wall = csph_run.run(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064,
                                            "-csph_body0_velocity", "0,-2.0", "-ts_max_time", 2.0,
                                            "-csph_output", out], check=False)
-if code == 0:
+# It must finish: a detector stopping it (exit 3) is a failure too, since
+# the run is stable at this resolution (it ran to t = 2 in every measurement).
+ok = code == 0
+if ok:
     a, b, e0, e1 = totals(out)
     finite = all(np.all(np.isfinite(b[k])) for k in b if isinstance(b[k], np.ndarray))
-    C.check(finite and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 0.01 * e0,
-            "20 km/s impact ran to t = %g: finite, mass exact, energy change %.2e (%.1f s)" % (b["time"], (e1 - e0) / e0, wall))
+    ok = finite and b["time"] == 2.0 and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 0.01 * e0
+    what = "ran to t = %g: finite, mass exact, energy change %.2e (%.1f s)" % (b["time"], (e1 - e0) / e0, wall)
 else:
-    C.check(code == 3 and "csph: stopped:" in stderr and " at t = " in stderr,
-            "20 km/s impact stopped by a detector: %s" % stderr.strip().splitlines()[-1])
+    what = "did not finish (exit %d): %s" % (code, stderr.strip().splitlines()[-1] if stderr.strip() else "")
+C.check(ok, "20 km/s impact " + what)
 
 # a handful of particles
 for tag, args, nu in [("rz_h40", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 40], 3),

@@ -8,7 +8,8 @@ of the exact 1 + t/r on r in [25, 60] where there is material, less the
 free-surface layer of 3h at the cloud's outer edge (the cloud of radius 100
 ends at r = 40 at t = 60, and a free surface is no part of the Noh problem);
 shock position within 2h of r = 20; mass exact, energy drift small; and
-that h = 1 is further from the exact plateau than h = 0.5 (convergence).
+first-order convergence: the plateau error halves from h = 1 to h = 0.5
+(ratio in [1.6, 2.5]).
 """
 import os
 
@@ -52,7 +53,13 @@ C.check(window.sum() > 20 and dev < 0.05,
 C.check(abs(m["shock_radius"] - 20.0) < 2 * h, "shock at r = %.3f, within 2h of 20" % m["shock_radius"])
 C.check(abs(snap["mass"].sum() - first["mass"].sum()) == 0.0, "total mass exact")
 C.check(abs(m["energy"]["rel_change"]) < 1e-4, "energy change %.2e < 1e-4" % m["energy"]["rel_change"])
-C.check(abs(results[1.0][0]["plateau"]["mean"] - 16) > abs(plateau - 16),
-        "converging: plateau error at h = 1 (%.3f) > at h = 0.5 (%.3f)"
-        % (abs(results[1.0][0]["plateau"]["mean"] - 16), abs(plateau - 16)))
+# First order (README: "the error halves with h"): the plateau error at
+# h = 1 over that at h = 0.5 is 2 for an error linear in h. Measured 2.02
+# (1.82 / 0.90, 2026-12-16). Bound [1.6, 2.5]: the wall-heating hole, the
+# plateau's main error, is a few h wide, so the ratio is 2 only to within
+# the higher-order terms that two resolutions cannot separate; 1.6 still
+# excludes an order below 0.7, 2.5 one above 1.3 (2^0.7, 2^1.3).
+e1, e05 = abs(results[1.0][0]["plateau"]["mean"] - 16), abs(plateau - 16)
+C.check(1.6 <= e1 / e05 <= 2.5, "first order: plateau error at h = 1 (%.3f) / at h = 0.5 (%.3f) = %.2f in [1.6, 2.5]"
+        % (e1, e05, e1 / e05))
 C.finish()
