@@ -34,10 +34,13 @@ def mpiexec(ranks):
 def singleton_mpi_env():
     """Open MPI settings for a one-rank run without mpiexec: its singleton
     start-up otherwise spawns a daemon (0.5-1 s a run; most of a short run's
-    wall time) and hwloc probes for X displays. Ignored by other MPI
-    implementations; the caller's environment overrides them."""
+    wall time) and hwloc probes for X displays. Isolated singletons all share
+    one session directory (job 0), which each removes at its end: the shared
+    file pointer component sm, which keeps a file there, is left out (else
+    concurrent runs print mmap errors and H5Fcreate can fail). Ignored by
+    other MPI implementations; the caller's environment overrides them."""
     return {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1",
-            "HWLOC_COMPONENTS": "-gl"}
+            "OMPI_MCA_sharedfp": "^sm", "HWLOC_COMPONENTS": "-gl"}
 
 
 def run(args, timeout=600, check=True, env=None, ranks=1):

@@ -70,11 +70,8 @@ def last_note(h5):
         return note.decode() if isinstance(note, bytes) else str(note)
 
 
-# Open MPI's singleton start-up spawns a daemon (0.5-1 s a run) and hwloc probes for X
-# displays; this serial test does without both. Ignored by other MPI implementations;
-# the environment overrides them.
-FAST_MPI = {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1",
-            "HWLOC_COMPONENTS": "-gl"}
+# Without Open MPI's singleton daemon (csph_run.singleton_mpi_env says why).
+FAST_MPI = csph_run.singleton_mpi_env()
 FAST_MPI = {k: v for k, v in FAST_MPI.items() if k not in os.environ}
 
 

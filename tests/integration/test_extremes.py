@@ -4,7 +4,7 @@
 """Stability at the extremes of the physics and the resolution.
 
 - A 20 km/s copper-on-aluminium impact (reduced resolution) runs to its end
-  with mass exact and energy within 1% (a detector stopping it fails).
+  with mass exact and energy within 7e-4 (a detector stopping it fails).
 - h large against the body: the spherical Noh with a handful of tori
   (h = 40, radius 100) and the 1D Noh with 5 shells run and stay sane.
 - Every detector stops the run with its message and the last good state:
@@ -38,11 +38,13 @@ code, stdout, stderr, wall = csph_run.run(["-options_file", csph_run.options("im
                                            "-csph_output", out], check=False)
 # It must finish: a detector stopping it (exit 3) is a failure too, since
 # the run is stable at this resolution (it ran to t = 2 in every measurement).
+# Energy: measured 6.6e-5 of the total (2026-12-16; the time integration's
+# error); bound 7e-4, 10x (it was 1%).
 ok = code == 0
 if ok:
     a, b, e0, e1 = totals(out)
     finite = all(np.all(np.isfinite(b[k])) for k in b if isinstance(b[k], np.ndarray))
-    ok = finite and b["time"] == 2.0 and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 0.01 * e0
+    ok = finite and b["time"] == 2.0 and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 7e-4 * e0
     what = "ran to t = %g: finite, mass exact, energy change %.2e (%.1f s)" % (b["time"], (e1 - e0) / e0, wall)
 else:
     what = "did not finish (exit %d): %s" % (code, stderr.strip().splitlines()[-1] if stderr.strip() else "")

@@ -1,29 +1,61 @@
 #!/usr/bin/python3
 # labels: integration;noh
-# timeout: 900
-"""A z-periodic slab of tori is an infinitely long cylinder: on the
-cylindrical Noh problem (h = 1, 2 particles per h, t = 60) the 2D RZ code
-must reproduce the 1D cylindrical code's plateau density within 3%, and
-its shock position within h.
+# timeout: 600
+"""A z-periodic slab of tori is an infinitely long cylinder, end to end:
+the shipped scene options/noh-cylindrical-rz-periodic.opts (h = 1, 2
+particles per h, the paper's viscosity), cut to radius 40 and a slab 6 long,
+runs the cylindrical Noh problem to t = 20 beside the 1D cylindrical code.
+Each shell's tori stay alike (the slab does not depend on z), the shock is
+where the 1D code has it, and the pre-shock gas is the 1D code's.
+
+The identity itself, rates shell by shell to round-off, is the unit test
+"a z-periodic RZ slab has the 1D cylindrical code's rates" (the full run to
+t = 60 this test was: the README's plateau 14.44 vs 14.18).
 """
 import os
 
-import csph_run
+import numpy as np
+
 import csph_h5
+import csph_run
 import noh_metrics
 
 C = csph_run.Checks("periodic_cylinder")
+T, R, DX = 20.0, 40.0, 0.5
 res = {}
-for tag, scene, extra in [("cyl1d", "noh-cylindrical-1d", ["-csph_h", 1]),
-                          ("rz", "noh-cylindrical-rz-periodic", ["-csph_periodic_z", "0,6", "-csph_body0_hi", "90,6"])]:
+for tag, scene, extra in [("cyl1d", "noh-cylindrical-1d", ["-csph_h", 1, "-csph_body0_radius", R]),
+                          ("rz", "noh-cylindrical-rz-periodic", ["-csph_periodic_z", "0,6", "-csph_body0_hi", "%g,6" % R])]:
     out = os.path.join(csph_run.WORK, "periodic_%s.h5" % tag)
-    _, stdout, _, wall = csph_run.run(["-options_file", csph_run.options(scene), "-csph_output", out] + extra,
-                                      env={"OMP_NUM_THREADS": "2"}, timeout=850)
-    m = noh_metrics.noh_metrics(csph_h5.open_run(out), nu=2)
-    res[tag] = m
-    print("%-5s plateau %.3f shock %.3f  (%s)" % (tag, m["plateau"]["mean"], m["shock_radius"], stdout.strip().splitlines()[-1]))
-p1, p2 = res["cyl1d"]["plateau"]["mean"], res["rz"]["plateau"]["mean"]
-C.check(abs(p2 - p1) < 0.03 * p1, "plateau: RZ periodic %.3f vs 1D %.3f, difference %.2f%% < 3%%" % (p2, p1, 100 * abs(p2 - p1) / p1))
-s1, s2 = res["cyl1d"]["shock_radius"], res["rz"]["shock_radius"]
-C.check(abs(s2 - s1) < 1.0, "shock: RZ periodic %.3f vs 1D %.3f, within h" % (s2, s1))
+    _, stdout, _, wall = csph_run.run(["-options_file", csph_run.options(scene), "-ts_max_time", T,
+                                       "-csph_output", out] + extra)
+    run = csph_h5.open_run(out)
+    first, last = run.snapshot(0), run.snapshot("last")
+    o0, o1 = np.argsort(first["id"]), np.argsort(last["id"])
+    shell = np.floor(first["r"][o0] / DX).astype(int)  # the lattice shell of each particle
+    res[tag] = (shell, last["r"][o1], last["rho"][o1], noh_metrics.noh_metrics(run, nu=2))
+    print("%-5s %s" % (tag, stdout.strip().splitlines()[-1]))
+shell, r, rho, m = res["rz"]
+shells = np.unique(shell)
+mean = np.array([rho[shell == k].mean() for k in shells])
+spread = max(np.ptp(rho[shell == k]) / rho[shell == k].mean() for k in shells)
+# Measured (2026-12-16): 3.1e-8 (round-off of the z positions, grown by the
+# implosion); bound 3e-7, 10x.
+C.check(spread < 3e-7, "the tori of each of %d shells have one density: largest spread %.1e (< 3e-7)"
+        % (shells.size, spread))
+shell1, r1, rho1, m1 = res["cyl1d"]
+C.check(np.array_equal(np.unique(shell1), shells), "the 1D code has the same %d lattice shells" % shells.size)
+# Measured: 7.65 vs 7.74 (exact t/3 = 6.67); bound h, the shock's width.
+C.check(abs(m["shock_radius"] - m1["shock_radius"]) < 1.0, "shock: RZ periodic %.3f vs 1D %.3f, within h"
+        % (m["shock_radius"], m1["shock_radius"]))
+# Ahead of the shock (r in [10, 18] at t = 20; the cylinder's edge is at
+# 40 - t = 20) both codes compress the gas to 1 + t/r; measured 0.92% apart
+# at most (the viscosity sees the z neighbours in RZ only). Bound 3%, ~3x:
+# 10x would let a wrong periodic image pass (the old full-run bound on the
+# plateau was 3% too).
+pre = (r1 > 10) & (r1 < 18)
+order = np.argsort(shell1)
+dev = np.abs(mean - rho1[order]) / rho1[order]
+dev = dev[pre[order]].max()
+C.check(pre.sum() > 10 and dev < 0.03, "pre-shock density (%d shells on r in [10, 18]): RZ periodic within %.2f%% of 1D (< 3%%)"
+        % (pre.sum(), 100 * dev))
 C.finish()
