@@ -6,20 +6,21 @@
 The state is distributed by spatial domain (integrate/distribution.hpp):
 each rank holds its slab and a halo, and particles migrate between the
 ranks as they move (checked from the run's summary line). Scenes with
-every kind of particle the model has: the reduced spherical
-Noh in RZ (mirror ghosts at z = 0), the same with summation density (the
-halo's densities come from the ranks that computed them), the periodic RZ
+every kind of particle the model has: the reduced spherical Noh in RZ
+(mirror ghosts at z = 0), the same with summation density (the halo's
+densities come from the ranks that computed them), the periodic RZ
 cylinder (periodic ghosts), the reduced copper-on-aluminium impact (two
 materials, strength, radial return), the 1D Noh, and the spherical Noh
-with the FSAL schemes rk 3bs and 5dp. For each, every dataset of every snapshot written on 2 ranks (and, for the summation Noh
-and the impact, 3 ranks: an odd split) equals the one-rank file byte for
-byte. Checkpoints written on 1 and 2 ranks are the
-same (datasets and checksum), and a restart on the other rank count ends
-bitwise where the uninterrupted one-rank run does. With error-controlled
-steps (-ts_adapt_type basic) 2 ranks take the same steps and agree to
-1e-14 relative (not bitwise: PETSc's error norm sums over the ranks).
-The detectors stop a 2-rank run with the one-rank message, exit 3 and the last good state; bad
-input on 2 ranks is one line, exit 2.
+with the FSAL schemes rk 3bs and 5dp. For each, every dataset of every
+snapshot written on 2 ranks (and, for the summation Noh and the impact,
+3 ranks: an odd split) equals the one-rank file byte for byte. With
+error-controlled steps (-ts_adapt_type basic) 2 ranks take the same steps
+and agree to 1e-14 relative (not bitwise: PETSc's error norm sums over
+the ranks). Checkpoints written on 1 and 2 ranks are the same (datasets
+and checksum), and a restart on the other rank count ends bitwise where
+the uninterrupted one-rank run does. The detectors stop a 2-rank run with
+the one-rank message, exit 3 and the last good state; bad input on 2
+ranks is one line, exit 2.
 """
 import os
 import re
