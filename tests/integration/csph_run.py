@@ -7,6 +7,7 @@ Environment (set by ctest): CSPH_BIN, CSPH_SOURCE, CSPH_WORK.
 import contextlib
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -31,16 +32,22 @@ def mpiexec(ranks):
     return [os.environ.get("MPIEXEC", "mpiexec"), "--oversubscribe", "-n", str(ranks)]
 
 
-def singleton_mpi_env():
+def singleton_mpi_env(session_dir=None):
     """Open MPI settings for a one-rank run without mpiexec: its singleton
     start-up otherwise spawns a daemon (0.5-1 s a run; most of a short run's
-    wall time) and hwloc probes for X displays. Isolated singletons all share
-    one session directory (job 0), which each removes at its end: the shared
-    file pointer component sm, which keeps a file there, is left out (else
-    concurrent runs print mmap errors and H5Fcreate can fail). Ignored by
-    other MPI implementations; the caller's environment overrides them."""
-    return {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1",
-            "OMPI_MCA_sharedfp": "^sm", "HWLOC_COMPONENTS": "-gl"}
+    wall time) and hwloc probes for X displays. Isolated singletons all have
+    job 0, so they share one session directory under /tmp, which each
+    removes at its end: concurrent runs (ctest -j, other worktrees) then
+    fail in MPI_Init ("Local abort before MPI_INIT completed") or print mmap
+    errors of the shared file pointer component sm, which keeps a file there,
+    and H5Fcreate can fail. So each run gets its own session_dir (run()
+    makes one), and sm is left out. Ignored by other MPI implementations;
+    the caller's environment overrides them."""
+    env = {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_btl": "self", "OMPI_MCA_pml": "ob1",
+           "OMPI_MCA_sharedfp": "^sm", "HWLOC_COMPONENTS": "-gl"}
+    if session_dir:
+        env["OMPI_MCA_orte_tmpdir_base"] = session_dir
+    return env
 
 
 def run(args, timeout=600, check=True, env=None, ranks=1):
@@ -49,8 +56,9 @@ def run(args, timeout=600, check=True, env=None, ranks=1):
     e = dict(os.environ)
     e.setdefault("OMP_NUM_THREADS", "1")
     e.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    session = tempfile.mkdtemp(prefix="csph_ompi_") if ranks == 1 else None
     if ranks == 1:
-        for k, v in singleton_mpi_env().items():
+        for k, v in singleton_mpi_env(session).items():
             e.setdefault(k, v)
     if ranks > 1:
         e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
@@ -58,8 +66,12 @@ def run(args, timeout=600, check=True, env=None, ranks=1):
     if env:
         e.update(env)
     t0 = time.time()
-    p = subprocess.run(mpiexec(ranks) + [BIN] + [str(a) for a in args], capture_output=True, text=True,
-                       timeout=timeout, env=e)
+    try:
+        p = subprocess.run(mpiexec(ranks) + [BIN] + [str(a) for a in args], capture_output=True, text=True,
+                           timeout=timeout, env=e)
+    finally:
+        if session:
+            shutil.rmtree(session, ignore_errors=True)
     dt = time.time() - t0
     if check and p.returncode != 0:
         raise RuntimeError("csph failed (%d): %s\n%s" % (p.returncode, " ".join(map(str, args)), p.stderr[-2000:]))
