@@ -10,14 +10,11 @@ every kind of particle the model has: the reduced spherical Noh in RZ
 (mirror ghosts at z = 0), the same with summation density (the halo's
 densities come from the ranks that computed them), the periodic RZ
 cylinder (periodic ghosts), the reduced copper-on-aluminium impact (two
-materials, strength, radial return), the 1D Noh, and the spherical Noh
-with the FSAL schemes rk 3bs and 5dp. For each, every dataset of every
-snapshot written on 2 ranks (and, for the summation Noh and the impact,
-3 ranks: an odd split) equals the one-rank file byte for byte. With
-error-controlled steps (-ts_adapt_type basic) 2 ranks take the same steps
-and agree to 1e-14 relative (not bitwise: PETSc's error norm sums over
-the ranks). Checkpoints written on 1 and 2 ranks are the same (datasets
-and checksum), and a restart on the other rank count ends bitwise where
+materials, strength, radial return) and the 1D Noh. For each, every
+dataset of every snapshot written on 2 ranks (and, for the summation Noh
+and the impact, 3 ranks: an odd split) equals the one-rank file byte for
+byte (the time schemes across ranks: test_mpi_schemes). Checkpoints
+written on 1 and 2 ranks are the same (datasets and checksum), and a restart on the other rank count ends bitwise where
 the uninterrupted one-rank run does. The detectors stop a 2-rank run with
 the one-rank message, exit 3 and the last good state; bad input on 2
 ranks is one line, exit 2.
@@ -26,7 +23,6 @@ import os
 import re
 
 import h5py
-import numpy as np
 
 import csph_run
 
@@ -54,12 +50,6 @@ SCENES = [
                       "-csph_snapshot_dt", 0.5], (2, 3)),
     ("noh-cylindrical-1d", ["-options_file", csph_run.options("noh-cylindrical-1d"), "-ts_max_time", 30,
                             "-csph_snapshot_dt", 10], (2,)),
-    # FSAL schemes under the fixed CFL step: the first stage of a step is the
-    # last of the one before (taken from the cache of the last evaluation).
-    ("noh-spherical-rz-3bs", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 2.8, "-ts_max_time", 10,
-                              "-csph_snapshot_dt", 5, "-ts_rk_type", "3bs"], (2,)),
-    ("noh-spherical-rz-5dp", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 2.8, "-ts_max_time", 10,
-                              "-csph_snapshot_dt", 5, "-ts_rk_type", "5dp"], (2,)),
 ]
 for name, args, rank_counts in SCENES:
     one = path(name + "_1.h5")
@@ -87,40 +77,6 @@ for name, args, rank_counts in SCENES:
         done1 = [l for l in out1.splitlines() if "done:" in l][-1].split(",")[0]
         C.check(ok and n > 0, "%s: %d ranks vs 1: %d datasets bitwise identical%s (%s; %.1f s vs %.1f s)"
                 % (name, ranks, n, "" if ok else ", differing: " + diff, done1, wall, wall1))
-
-# Error-controlled steps (-ts_adapt_type basic): PETSc sums the error norm
-# over the ranks, in another order on each rank count, so the step sizes and
-# the answer agree to round-off only. README: 1e-14 relative after 128
-# steps of the reduced Noh with 5dp. Measured (2026-12-16): the same 129
-# steps to t = 20, largest difference of any field of any snapshot 2.4e-15
-# of that field's largest magnitude (9e-15 after 415 steps to t = 60: the
-# round-off differences grow with the steps). Bound: the README's 1e-14
-# (4x the measured; an order, not bitwise, is the claim).
-def relative_difference(a, b):
-    """(same snapshots, largest |a - b| / max |a| over the floating-point datasets of every snapshot)."""
-    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
-        sa, sb = fa["snapshots"], fb["snapshots"]
-        if sorted(sa) != sorted(sb):
-            return False, float("inf")
-        worst = 0.0
-        for s in sa:
-            for k in sa[s]:
-                x, y = sa[s][k][()], sb[s][k][()]
-                if x.dtype.kind == "f":
-                    worst = max(worst, float(np.abs(x - y).max() / max(np.abs(x).max(), 1e-300)))
-        return True, worst
-
-
-adaptive = ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_h", 2.8, "-ts_max_time", 20,
-            "-csph_snapshot_dt", 10, "-ts_rk_type", "5dp", "-ts_adapt_type", "basic"]
-steps = []
-for ranks in (1, 2):
-    _, out, _, _ = csph_run.run(adaptive + ["-csph_output", path("adaptive_%d.h5" % ranks)], ranks=ranks)
-    steps.append(re.search(r"after (\d+) steps", out).group(1))
-same_steps, rel = relative_difference(path("adaptive_1.h5"), path("adaptive_2.h5"))
-C.check(same_steps and steps[0] == steps[1] and rel < 1e-14,
-        "adaptive 5dp (-ts_adapt_type basic), 2 ranks vs 1: %s vs %s steps, snapshots at the same steps: %s, "
-        "largest relative difference %.2e (< 1e-14)" % (steps[0], steps[1], same_steps, rel))
 
 # Checkpoints across rank counts.
 scene = ["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064, "-csph_snapshot_dt", 0.5]
