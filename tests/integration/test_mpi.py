@@ -6,18 +6,18 @@
 The state is distributed by spatial domain (integrate/distribution.hpp):
 each rank holds its slab and a halo, and particles migrate between the
 ranks as they move (checked from the run's summary line). Scenes with
-every kind of particle the model has: the reduced spherical
-Noh in RZ (mirror ghosts at z = 0), the same with summation density (the
-halo's densities come from the ranks that computed them), the periodic RZ
+every kind of particle the model has: the reduced spherical Noh in RZ
+(mirror ghosts at z = 0), the same with summation density (the halo's
+densities come from the ranks that computed them), the periodic RZ
 cylinder (periodic ghosts), the reduced copper-on-aluminium impact (two
 materials, strength, radial return) and the 1D Noh. For each, every
 dataset of every snapshot written on 2 ranks (and, for the summation Noh
 and the impact, 3 ranks: an odd split) equals the one-rank file byte for
-byte. Checkpoints written on 1 and 2 ranks are the
-same (datasets and checksum), and a restart on the other rank count ends
-bitwise where the uninterrupted one-rank run does. The detectors stop a
-2-rank run with the one-rank message, exit 3 and the last good state; bad
-input on 2 ranks is one line, exit 2.
+byte (the time schemes across ranks: test_mpi_schemes). Checkpoints
+written on 1 and 2 ranks are the same (datasets and checksum), and a restart on the other rank count ends bitwise where
+the uninterrupted one-rank run does. The detectors stop a 2-rank run with
+the one-rank message, exit 3 and the last good state; bad input on 2
+ranks is one line, exit 2.
 """
 import os
 import re
@@ -35,28 +35,7 @@ def path(name):
     return os.path.join(W, name)
 
 
-def snapshots(name):
-    """{snapshot: {dataset: bytes}} and the root attributes' keys."""
-    out = {}
-    with h5py.File(name, "r") as f:
-        for s, g in f["snapshots"].items():
-            out[s] = {k: g[k][()].tobytes() for k in g}
-            out[s]["attrs"] = repr(sorted((k, repr(v)) for k, v in g.attrs.items()))
-    return out
-
-
-def same_files(a, b):
-    """(all equal, number of datasets compared, what differs)."""
-    A, B = snapshots(a), snapshots(b)
-    if sorted(A) != sorted(B):
-        return False, 0, "snapshots %s vs %s" % (sorted(A), sorted(B))
-    n, diff = 0, []
-    for s in A:
-        for k in A[s]:
-            n += 1
-            if A[s][k] != B[s].get(k):
-                diff.append("%s/%s" % (s, k))
-    return not diff, n, ", ".join(diff[:5])
+same_files = csph_run.same_snapshots
 
 
 SCENES = [
