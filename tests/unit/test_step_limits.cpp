@@ -64,3 +64,19 @@ TEST_CASE("step limits are the Courant and force conditions of their definitions
   CHECK(S.courant_particle == at_c);
   CHECK(S.force_particle == at_f);
 }
+
+TEST_CASE("a solid's signal speed is the longitudinal one, sqrt(c_bulk^2 + 4 mu / (3 rho))", "[sph][step][strength]")
+{
+  // Copper (Table I) at rho0 and e = 0: the bulk sound speed is c0, so
+  // c = sqrt(c0^2 + 4 mu / (3 rho0)) = 0.4951 cm/us, what the viscosity and
+  // the Courant condition use (physics/sph_model.cpp, equation_of_state).
+  test::Block b = test::make_block(Geometry::rz, 1.0, 2.0, 3.0, 3.0, true, true);
+  const StateLayout &L = b.layout;
+  std::vector<double> u = b.init.state, f(u.size());
+  for (int i = 0; i < b.init.constants.size(); ++i) u[size_t(L.nfields) * i + L.e] = 0.0;
+  SphModel model(b.opt, b.layout, b.materials, b.init.constants);
+  model.rhs(u.data(), f.data());
+  const Material &cu = b.materials[0];
+  const double want = std::sqrt(cu.mg.c0 * cu.mg.c0 + 4.0 * cu.shear_modulus / (3.0 * cu.mg.rho0));
+  for (int i = 0; i < b.init.constants.size(); ++i) CHECK(model.sound_speed()[i] == Approx(want).epsilon(1e-14));
+}
