@@ -115,6 +115,85 @@ int report_out_of_memory()
   return 5;
 }
 
+// Before any computing: the outputs must be writable and must not overwrite an options file.
+PetscErrorCode check_outputs_writable(MPI_Comm comm, const csph::RunConfig &cfg, csph::Integrator &integrator, bool restart)
+{
+  PetscFunctionBeginUser;
+  for (const std::string &f : options_files) {
+    if (csph::same_file(f, cfg.out.output)) throw csph::UserError("-csph_output: would overwrite the options file '" + f + "'");
+    if (!cfg.out.checkpoint.empty() && csph::same_file(f, cfg.out.checkpoint))
+      throw csph::UserError("-csph_checkpoint: would overwrite the options file '" + f + "'");
+  }
+  if (!cfg.out.checkpoint.empty()) {
+    const std::string tmp = cfg.out.checkpoint + ".tmp";
+    std::ofstream probe(tmp);
+    if (!probe) throw csph::UserError("-csph_checkpoint: cannot write '" + tmp + "'");
+    probe.close();
+    std::remove(tmp.c_str());
+    PetscCall(csph::warn_if_checkpoint_will_not_fit(comm, cfg.out.checkpoint, integrator.total_particles(), cfg.layout.nfields));
+  }
+
+  {
+    // Fail early, before any computing, if the output cannot be written.
+    std::ofstream probe(cfg.out.output, std::ios::app);
+    if (!probe) throw csph::UserError("-csph_output: cannot write '" + cfg.out.output + "'");
+    probe.close();
+    if (restart && std::ifstream(cfg.out.output).peek() == std::ifstream::traits_type::eof())
+      std::remove(cfg.out.output.c_str()); // created empty by the probe: let reopen() create it properly
+  }
+  PetscFunctionReturn(0);
+}
+
+// The output file: created, or reopened to continue a restarted run's; a failure is an I/O failure.
+PetscErrorCode open_output(MPI_Comm comm, const csph::RunConfig &cfg, const csph::SphModel &model,
+                           csph::Integrator &integrator, bool restart, PetscInt restart_step)
+{
+  PetscFunctionBeginUser;
+  std::string names;
+  for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
+  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names, cfg.material_parameters(), csph::csph_version()};
+  errno = 0;
+  csph::IoStatus opened;
+  opened.note((restart ? integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step)
+                       : integrator.writer().create(comm, cfg.out.output, model, attrs)) == 0);
+  PetscCall(csph::agree_failure(comm, &opened));
+  if (opened.failed) {
+    const std::string reason = csph::io_reason(opened.err, cfg.out.output);
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!restart && rank == 0) std::remove(cfg.out.output.c_str()); // this run's, half-created
+    throw csph::IoError(std::string(restart ? "reopening" : "creating") + " the output '" + cfg.out.output + "': " + reason +
+                        (restart ? "; it holds the snapshots written before" : "; removed"));
+  }
+
+  PetscFunctionReturn(0);
+}
+
+// The run's header lines.
+PetscErrorCode print_header(MPI_Comm comm, const csph::RunConfig &cfg, csph::Integrator &integrator)
+{
+  PetscFunctionBeginUser;
+  PetscMPIInt ranks;
+  PetscCallMPI(MPI_Comm_size(comm, &ranks));
+  PetscCall(PetscPrintf(comm,
+                        "csph: scene %s, geometry %s, %d particles, %d fields per particle (%s), h = %g, %d rank%s x %d "
+                        "thread%s\n",
+                        cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), integrator.total_particles(), cfg.layout.nfields,
+                        cfg.layout.signature().c_str(), cfg.physics.h, (int)ranks, ranks > 1 ? "s" : "",
+                        omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
+  if (csph::is_cylindrical(cfg.physics.geometry)) {
+    if (cfg.physics.exact_bessel)
+      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: exact (Boost.Math, -csph_bessel exact)\n"));
+    else
+      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
+                            csph::kernel::ring_table().measured_max_relative_error()));
+  }
+  PetscCall(PetscPrintf(comm, "csph: memory: about %s per rank estimated (%.0f bytes per particle on one rank), %s available (%s)\n",
+                        csph::format_bytes(memory_estimate.peak).c_str(), memory_estimate.per_particle,
+                        csph::format_bytes(memory_estimate.available).c_str(), memory_estimate.limit.c_str()));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode run_csph(MPI_Comm comm)
 {
   PetscFunctionBeginUser;
@@ -161,63 +240,9 @@ PetscErrorCode run_csph(MPI_Comm comm)
   init = csph::InitialParticles(); // each rank keeps only its share from here on
   ck = csph::Checkpoint();
   PetscCall(csph::check_unused_options(comm, cfg.out.unused_options));
-  for (const std::string &f : options_files) {
-    if (csph::same_file(f, cfg.out.output)) throw csph::UserError("-csph_output: would overwrite the options file '" + f + "'");
-    if (!cfg.out.checkpoint.empty() && csph::same_file(f, cfg.out.checkpoint))
-      throw csph::UserError("-csph_checkpoint: would overwrite the options file '" + f + "'");
-  }
-  if (!cfg.out.checkpoint.empty()) {
-    const std::string tmp = cfg.out.checkpoint + ".tmp";
-    std::ofstream probe(tmp);
-    if (!probe) throw csph::UserError("-csph_checkpoint: cannot write '" + tmp + "'");
-    probe.close();
-    std::remove(tmp.c_str());
-    PetscCall(csph::warn_if_checkpoint_will_not_fit(comm, cfg.out.checkpoint, integrator.total_particles(), cfg.layout.nfields));
-  }
-
-  {
-    // Fail early, before any computing, if the output cannot be written.
-    std::ofstream probe(cfg.out.output, std::ios::app);
-    if (!probe) throw csph::UserError("-csph_output: cannot write '" + cfg.out.output + "'");
-    probe.close();
-    if (restart && std::ifstream(cfg.out.output).peek() == std::ifstream::traits_type::eof())
-      std::remove(cfg.out.output.c_str()); // created empty by the probe: let reopen() create it properly
-  }
-  std::string names;
-  for (const auto &m : cfg.materials) names += (names.empty() ? "" : ",") + m.name;
-  const csph::OutputAttributes attrs{cfg.scene, cfg.options_text, names, cfg.material_parameters(), csph::csph_version()};
-  errno = 0;
-  csph::IoStatus opened;
-  opened.note((restart ? integrator.writer().reopen(comm, cfg.out.output, model, attrs, restart_step)
-                       : integrator.writer().create(comm, cfg.out.output, model, attrs)) == 0);
-  PetscCall(csph::agree_failure(comm, &opened));
-  if (opened.failed) {
-    const std::string reason = csph::io_reason(opened.err, cfg.out.output);
-    PetscMPIInt rank;
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    if (!restart && rank == 0) std::remove(cfg.out.output.c_str()); // this run's, half-created
-    throw csph::IoError(std::string(restart ? "reopening" : "creating") + " the output '" + cfg.out.output + "': " + reason +
-                        (restart ? "; it holds the snapshots written before" : "; removed"));
-  }
-
-  PetscMPIInt ranks;
-  PetscCallMPI(MPI_Comm_size(comm, &ranks));
-  PetscCall(PetscPrintf(comm,
-                        "csph: scene %s, geometry %s, %d particles, %d fields per particle (%s), h = %g, %d rank%s x %d "
-                        "thread%s\n",
-                        cfg.scene.c_str(), csph::geometry_name(cfg.physics.geometry), integrator.total_particles(), cfg.layout.nfields,
-                        cfg.layout.signature().c_str(), cfg.physics.h, (int)ranks, ranks > 1 ? "s" : "",
-                        omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : ""));
-  if (csph::is_cylindrical(cfg.physics.geometry)) {
-    if (cfg.physics.exact_bessel)
-      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: exact (Boost.Math, -csph_bessel exact)\n"));
-    else
-      PetscCall(PetscPrintf(comm, "csph: ring kernel Bessel factors: table, max relative error %.2g against the exact ones\n",
-                            csph::kernel::ring_table().measured_max_relative_error()));
-  }
-  PetscCall(PetscPrintf(comm, "csph: memory: about %s per rank estimated (%.0f bytes per particle on one rank), %s available (%s)\n",
-                        csph::format_bytes(memory_estimate.peak).c_str(), memory_estimate.per_particle,
-                        csph::format_bytes(memory_estimate.available).c_str(), memory_estimate.limit.c_str()));
+  PetscCall(check_outputs_writable(comm, cfg, integrator, restart));
+  PetscCall(open_output(comm, cfg, model, integrator, restart, restart_step));
+  PetscCall(print_header(comm, cfg, integrator));
   csph::set_activity("time stepping");
   if (restart)
     PetscCall(PetscPrintf(comm, "csph: restart from %s at t = %g, step %d (%d options from the checkpoint)\n", cfg.out.restart.c_str(),
@@ -235,6 +260,8 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscCall(PetscPrintf(comm, "csph: done: t = %g after %d steps, %ld rhs evaluations, %.2f s wall, %.3g particle-steps/s; output %s%s\n",
                         (double)t, (int)steps, integrator.rhs_evaluations(), integrator.progress().elapsed(),
                         integrator.progress().mean_rate(), cfg.out.output.c_str(), since.c_str()));
+  PetscMPIInt ranks;
+  PetscCallMPI(MPI_Comm_size(comm, &ranks));
   if (ranks > 1) {
     std::string held;
     PetscCall(integrator.distribution().summary(&held));
