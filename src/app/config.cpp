@@ -103,14 +103,11 @@ PetscErrorCode check_unknown_options(PetscInt nbodies)
 {
   PetscFunctionBeginUser;
   PetscCall(check_material_keys(NULL, ""));
-  PetscInt n = 0;
-  char **names = NULL, **values = NULL;
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  std::vector<std::string> left;
+  PetscCall(unread_options(NULL, &left));
   std::vector<std::string> unknown;
   std::string surplus;
-  for (PetscInt i = 0; i < n; ++i) {
-    std::string name = names[i];
-    if (!name.empty() && name[0] == '-') name.erase(0, 1);
+  for (const std::string &name : left) {
     if (name.rfind("csph_", 0) != 0 || name.rfind("csph_material_", 0) == 0) continue;
     int body = -1;
     if (std::sscanf(name.c_str(), "csph_body%d_", &body) == 1 && body >= nbodies) {
@@ -119,7 +116,6 @@ PetscErrorCode check_unknown_options(PetscInt nbodies)
       unknown.push_back("-" + name);
     }
   }
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   if (!unknown.empty())
     throw UserError(join(unknown) + ": unknown option" + (unknown.size() > 1 ? "s" : "") + " (-help lists the options)");
   if (!surplus.empty()) throw UserError(surplus);

@@ -98,14 +98,11 @@ PetscErrorCode read_material(PetscOptions file, const std::string &name, const s
 PetscErrorCode check_material_keys(PetscOptions db, const std::string &where)
 {
   PetscFunctionBeginUser;
-  PetscInt n = 0;
-  char **names = NULL, **values = NULL;
-  PetscCall(PetscOptionsLeftGet(db, &n, &names, &values));
+  std::vector<std::string> left;
+  PetscCall(unread_options(db, &left));
   std::vector<std::string> bad;
   const std::string prefix = "csph_material_";
-  for (PetscInt i = 0; i < n; ++i) {
-    std::string name = names[i];
-    if (!name.empty() && name[0] == '-') name.erase(0, 1);
+  for (const std::string &name : left) {
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string rest = name.substr(prefix.size()); // NAME_KEY; NAME may hold '_' (noh_gas), so may KEY
     bool known = false;
@@ -113,7 +110,6 @@ PetscErrorCode check_material_keys(PetscOptions db, const std::string &where)
       known |= rest.size() > key.size() + 1 && rest.compare(rest.size() - key.size() - 1, std::string::npos, "_" + key) == 0;
     if (!known) bad.push_back("-" + name);
   }
-  PetscCall(PetscOptionsLeftRestore(db, &n, &names, &values));
   if (!bad.empty())
     throw UserError(join(bad) + where + ": unknown material key" + (bad.size() > 1 ? "s" : "") + " (the keys of -csph_material_NAME_KEY: " +
                     join(material_keys()) + ")");

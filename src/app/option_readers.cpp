@@ -127,4 +127,16 @@ PetscErrorCode real_array_option(PetscOptionItems *PetscOptionsObject, const std
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode unread_options(PetscOptions db, std::vector<std::string> *out)
+{
+  PetscFunctionBeginUser;
+  PetscInt n = 0;
+  char **names = NULL, **values = NULL;
+  PetscCall(PetscOptionsLeftGet(db, &n, &names, &values));
+  out->clear();
+  for (PetscInt i = 0; i < n; ++i) out->push_back(names[i][0] == '-' ? names[i] + 1 : names[i]);
+  PetscCall(PetscOptionsLeftRestore(db, &n, &names, &values));
+  PetscFunctionReturn(0);
+}
+
 } // namespace csph

@@ -32,4 +32,8 @@ PetscErrorCode string_option(PetscOptionItems *PetscOptionsObject, const std::st
 PetscErrorCode real_array_option(PetscOptionItems *PetscOptionsObject, const std::string &opt, const char *help,
                                  std::vector<double> *v);
 
+// The names of the options of db (NULL: the global database) that no one
+// has read yet, each without its leading '-'.
+PetscErrorCode unread_options(PetscOptions db, std::vector<std::string> *names);
+
 } // namespace csph

@@ -77,15 +77,11 @@ PetscErrorCode require_scene()
 PetscErrorCode check_unused_options(MPI_Comm comm, const std::string &mode)
 {
   PetscFunctionBeginUser;
-  PetscInt n = 0;
-  char **names = NULL, **values = NULL;
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  std::vector<std::string> left;
+  PetscCall(unread_options(NULL, &left));
   std::vector<std::string> unused;
-  for (PetscInt i = 0; i < n; ++i) {
-    const std::string name = std::string(names[i][0] == '-' ? "" : "-") + names[i];
-    if (!read_later(name)) unused.push_back(name);
-  }
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  for (const std::string &n : left)
+    if (!read_later("-" + n)) unused.push_back("-" + n);
   if (unused.empty()) PetscFunctionReturn(0);
   const std::string what = join(unused) + ": no one used " + (unused.size() > 1 ? "these options" : "this option") +
                            " (misspelt, or not for this scheme? -help lists the options";
