@@ -3,8 +3,8 @@
 // A policy type says at compile time what the pair sweep and the pair terms
 // need of a geometry: its dimension, whether a particle is a ring (the
 // Bessel factors of eq. 12, the hoop self-force of eqs. 24-25, and the axis
-// through which the equations are continued oddly), the kernel
-// normalisation, and on which axis mirror and periodic images are made.
+// through which the equations are continued oddly) and the kernel
+// normalisation. (Mirror and periodic images: physics/images.hpp.)
 #pragma once
 #include <cmath>
 #include <stdexcept>
@@ -18,7 +18,6 @@ template <Geometry G> struct GeometryPolicy {
   static constexpr Geometry kind = G;
   static constexpr int dim = dimension(G);
   static constexpr bool ring = is_cylindrical(G); // particles are rings about the axis r = 0
-  static constexpr int axial = dim - 1;           // mirror and periodic images along this axis
   // Kernel normalisation. The 3D Gaussian exp(-|x|^2/h^2)/(pi^{3/2} h^3) has
   // unit integral; a torus of mass m_j spread evenly over its ring gives
   // rho_i = sum_j m_j W_c (eq. 12) with this same constant. For infinitely

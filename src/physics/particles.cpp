@@ -18,9 +18,9 @@ void Particles::load_positions(const double *u, int n_given, const StateLayout &
   }
 }
 
-void Particles::make_images(const Boundaries &bc, int axial)
+void Particles::make_images(const Boundaries &bc)
 {
-  const int dim = bc.dim;
+  const int dim = bc.dim, axial = dim - 1;
   ghost_source.clear();
   ghost_mirror.clear();
   ghost_shift.clear();

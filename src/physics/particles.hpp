@@ -47,8 +47,8 @@ struct Particles {
   // The positions of the n given rows of u, as the sweep sees them.
   void load_positions(const double *u, int n_given, const StateLayout &L, const Boundaries &bc);
   // The ghosts: images of the given particles within a cutoff of a boundary
-  // (positions now, the other fields when gathered).
-  void make_images(const Boundaries &bc, int axial);
+  // (positions now, the other fields when gathered), along the last axis.
+  void make_images(const Boundaries &bc);
   // Every field of particles and ghosts into the internal order
   // (order[k]: input index of sorted particle k).
   void gather(const double *u, const StateLayout &L, const ParticleConstants &pc, const std::vector<int> &order);

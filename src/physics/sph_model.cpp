@@ -151,7 +151,7 @@ void SphModel::bin(const double *u)
   if (!axes_chosen_) choose_cell_axes(u, n_);
   Timed timer(profiler_, Phase::neighbour_search);
   P_.load_positions(u, n_, layout_, bc_);
-  P_.make_images(bc_, layout_.dim - 1);
+  P_.make_images(bc_);
   const int dim = layout_.dim;
   const double *xs[3] = {P_.xin[0].data(), dim > 1 ? P_.xin[1].data() : nullptr, dim > 2 ? P_.xin[2].data() : nullptr};
   grid_.bin(dim, P_.ntot, xs, opt_.cutoff_radius(), 2, axes_, has_domain_ ? &domain_.frame : nullptr);
