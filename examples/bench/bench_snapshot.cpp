@@ -9,8 +9,11 @@
 // the machine does not enter the ratio).
 //
 //   bench_snapshot FILE.h5 [--snapshot NAME] [--alpha 2.5] [--beta 2.5]
-//                  [--gamma 1.6666666666666667] [--repeats 5] [--threads 2] [--parts 2] [--out FILE]
+//                  [--gamma 1.6666666666666667] [--g1 0] [--g2 0] [--av-limiter none|vanleer|minmod]
+//                  [--repeats 5] [--threads 2] [--parts 2] [--out FILE]
 // Without --snapshot: the last one. h and the geometry (rz) come from the file.
+// With a limiter the `gradient` column is the velocity-gradient pass (its
+// own sweep: search, kernel and moments), included in `rhs`, not in `sweep`.
 #include "bench_common.hpp"
 #include "sweep_probes.hpp"
 #include "domain/slabs.hpp"
@@ -79,6 +82,12 @@ int main(int argc, char **argv)
   opt.h = h;
   opt.alpha = args.num("--alpha", 2.5);
   opt.beta = args.num("--beta", 2.5);
+  opt.g1 = args.num("--g1", 0.0);
+  opt.g2 = args.num("--g2", 0.0);
+  const std::string limiter = args.get("--av-limiter", "none");
+  opt.av_limiter = limiter == "vanleer"  ? csph::PhysicsOptions::Limiter::vanleer
+                   : limiter == "minmod" ? csph::PhysicsOptions::Limiter::minmod
+                                         : csph::PhysicsOptions::Limiter::none;
   csph::Material gas = bench::gas();
   gas.gas.gamma = args.num("--gamma", 5.0 / 3.0);
   csph::ParticleConstants c;
@@ -96,9 +105,10 @@ int main(int argc, char **argv)
     ui[L.e] = e[i];
   }
   bench::Report rep(out);
-  rep.line("# %s, snapshot %s: %d particles, h = %g, RZ gas, best of %d", path.c_str(), name.c_str(), n, h, repeats);
-  rep.line("%-8s %10s %8s %8s %8s %8s %8s %8s %10s", "threads", "pairs", "pairs/p", "search", "kernel", "interact",
-           "sweep", "rhs", "rhs_wall");
+  rep.line("# %s, snapshot %s: %d particles, h = %g, RZ gas, alpha %g beta %g g1 %g g2 %g limiter %s, best of %d",
+           path.c_str(), name.c_str(), n, h, opt.alpha, opt.beta, opt.g1, opt.g2, limiter.c_str(), repeats);
+  rep.line("%-8s %10s %8s %8s %8s %8s %8s %8s %8s %10s", "threads", "pairs", "pairs/p", "search", "kernel", "interact",
+           "sweep", "gradient", "rhs", "rhs_wall");
   for (int t : {1, threads}) {
     omp_set_num_threads(t);
     csph::SphModel model(opt, L, {gas}, c);
@@ -112,9 +122,9 @@ int main(int argc, char **argv)
     }
     const bench::SweepCost s = bench::measure_sweep(model, repeats);
     const double ns = 1e9 / double(s.pairs);
-    rep.line("%-8d %10ld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f  (ns per pair; CPU time, rhs_wall: wall)", t,
-             s.pairs, double(s.pairs) / n, s.search * ns, (s.kernel - s.search) * ns, (s.full - s.kernel) * ns,
-             s.full * ns, best * ns, best_wall * ns);
+    rep.line("%-8d %10ld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %10.2f  (ns per pair; CPU time, rhs_wall: wall)",
+             t, s.pairs, double(s.pairs) / n, s.search * ns, (s.kernel - s.search) * ns, (s.full - s.kernel) * ns,
+             s.full * ns, s.gradient * ns, best * ns, best_wall * ns);
     if (t == threads) break;
   }
   // The slabs of R ranks as the distribution places them (equal work per

@@ -1,6 +1,7 @@
 #!/bin/bash
 # bitwise_set.sh CSPH_BINARY OUTDIR: the scenes and configurations a change that must not
-# change the physics is checked on (12 scenes x {1 thread, 2 threads, 2 ranks}; ~1-5 min).
+# change the physics is checked on (12 scenes of the paper's scheme and 7 with the dissipation
+# switches, x {1 thread, 2 threads, 2 ranks}; ~2-10 min; NAMES="a b" runs some).
 # Run it with the previous binary and the new one, then
 #   examples/bench/compare_h5.py OUTDIR_OLD OUTDIR_NEW
 # Run from the repository root. Units: cm, g, us (the scenes are options/*.opts).
@@ -20,6 +21,15 @@ S[rod]="-options_file options/rod-w-steel.opts -csph_h 0.25 -ts_max_time 3"
 S[planar]="-options_file options/noh-cylindrical-1d.opts -csph_h 4 -csph_geometry planar2d -csph_body0_center 0,0 -ts_max_time 20"
 S[cart3d]="-options_file options/noh-spherical-rz.opts -csph_h 8 -csph_geometry cart3d -csph_body0_center 0,0,0 -ts_max_time 10"
 S[elastic]="-options_file options/elastic-wave-al.opts"
+# The dissipation switches (the limited scheme, minmod, Balsara; the Balsara factor in a solid).
+LIM="-options_file options/scheme-gas-limited.opts"
+S[noh1d_lim]="-options_file options/noh-cylindrical-1d.opts $LIM -csph_h 1"
+S[nohrz_lim]="-options_file options/noh-spherical-rz.opts $LIM -csph_h 2.8 -ts_max_time 20"
+S[nohrz_minmod_bals]="-options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 10 -csph_av_limiter minmod -csph_av_balsara 1"
+S[cylper_lim]="-options_file options/noh-cylindrical-rz-periodic.opts $LIM -ts_max_time 3"
+S[planar_lim]="-options_file options/noh-cylindrical-1d.opts $LIM -csph_h 4 -csph_geometry planar2d -csph_body0_center 0,0 -ts_max_time 20"
+S[cart3d_lim]="-options_file options/noh-spherical-rz.opts $LIM -csph_h 8 -csph_geometry cart3d -csph_body0_center 0,0,0 -ts_max_time 10"
+S[impact_bals]="-options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1 -csph_av_balsara 1"
 names=${NAMES:-"${!S[@]}"}
 for name in $names; do
   for cfg in t1 t2 r2; do

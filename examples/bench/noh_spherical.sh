@@ -3,7 +3,7 @@
 # thread, 1 rank x 2 threads and 2 MPI ranks x 1 thread: wall time, steps,
 # particle-steps per second, the speed-up over the first configuration,
 # and the -log_view profile (events NeighbourSearch, PairKernel,
-# EOSStrength, ForcesRates, HaloExchange, HaloGraph, RatesExchange, Migration,
+# EOSStrength, VelocityGradient, ForcesRates, HaloExchange, HaloGraph, RatesExchange, Migration,
 # RHSEval) of each
 # run. Also the CPU time and the CPU share the run got ((user + sys) / wall
 # / cores used: below 1 means the machine was busy with other work, which
@@ -13,7 +13,8 @@
 #   noh_spherical.sh CSPH_BINARY OUTPUT_DIR [h] [t_end]
 # Default h = 1.4 to t = 60 (~20 s per run on 1 thread); the paper's finer
 # run h = 0.7 to t = 60 with CSPH_BENCH_FULL=1 (or give h and t_end).
-# CSPH_BENCH_CONFIGS="1x1 1x2 2x1" chooses the ranks x threads.
+# CSPH_BENCH_CONFIGS="1x1 1x2 2x1" chooses the ranks x threads; CSPH_BENCH_OPTS adds options
+# (e.g. "-options_file options/scheme-gas-limited.opts": the limited scheme).
 set -u
 BIN=${1:?usage: noh_spherical.sh CSPH_BINARY OUTPUT_DIR [h] [t_end]}
 OUT=${2:?usage: noh_spherical.sh CSPH_BINARY OUTPUT_DIR [h] [t_end]}
@@ -26,7 +27,7 @@ mkdir -p "$OUT"
 REPORT="$OUT/noh_spherical.txt"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE} OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 {
-  echo "# spherical Noh, options/noh-spherical-rz.opts, h = $H, t = 0 .. $TEND, OMP_WAIT_POLICY=$OMP_WAIT_POLICY"
+  echo "# spherical Noh, options/noh-spherical-rz.opts ${CSPH_BENCH_OPTS:-}, h = $H, t = 0 .. $TEND, OMP_WAIT_POLICY=$OMP_WAIT_POLICY"
   echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
   printf "%-13s %9s %7s %9s %9s %14s %9s %9s %5s\n" ranks_threads particles steps wall_s cpu_s particle-steps/s cpu_share speedup same
 } > "$REPORT"
@@ -42,7 +43,7 @@ for cfg in $CONFIGS; do
   launcher=""
   [ "$r" -gt 1 ] && launcher="mpiexec -n $r"
   /usr/bin/time -f "%e %U %S %M" -o "$tfile" $launcher "$BIN" -options_file "$SRC/options/noh-spherical-rz.opts" \
-    -csph_h "$H" -ts_max_time "$TEND" -csph_threads "$t" -csph_output "$out" -log_view > "$log" 2>&1
+    ${CSPH_BENCH_OPTS:-} -csph_h "$H" -ts_max_time "$TEND" -csph_threads "$t" -csph_output "$out" -log_view > "$log" 2>&1
   status=$?
   read -r wall user sys rss < "$tfile"
   n=$(sed -n 's/.* \([0-9]*\) particles,.*/\1/p' "$log" | head -1)
@@ -68,7 +69,7 @@ PY
     "$same" "$([ $status = 0 ] || echo "  (exit status $status)")" >> "$REPORT"
   {
     echo "#   $r rank(s) x $t thread(s): -log_view events (count, max time s over ranks, max/min ratio, % of total)"
-    awk '$1 ~ /^(NeighbourSearch|PairKernel|EOSStrength|ForcesRates|HaloExchange|HaloGraph|RatesExchange|Migration|RHSEval|TSStep)$/ {printf "#     %-16s %7s %10s %5s %4s%%\n", $1, $2, $4, $5, $11}' "$log"
+    awk '$1 ~ /^(NeighbourSearch|PairKernel|EOSStrength|VelocityGradient|ForcesRates|HaloExchange|HaloGraph|RatesExchange|Migration|RHSEval|TSStep)$/ {printf "#     %-16s %7s %10s %5s %4s%%\n", $1, $2, $4, $5, $11}' "$log"
   } >> "$REPORT.events"
 done
 cat "$REPORT.events" >> "$REPORT" && rm -f "$REPORT.events"

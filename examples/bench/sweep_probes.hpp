@@ -3,7 +3,8 @@
 //
 // Three sweeps of the same share, with the model's own plan and kernel:
 // distance tests only (SearchBody), search + ring kernel (the density
-// interaction), and the full force pass. Seconds per sweep, best of
+// interaction), and the full force pass; with the dissipation switches
+// also the velocity-gradient pass (its own sweep). Seconds per sweep, best of
 // `repeats`, in CPU time of the process (robust on a loaded machine when
 // single-threaded) and in wall time; and the pair count.
 #pragma once
@@ -38,8 +39,8 @@ template <class Geo> struct SearchBody : csph::BodyBase<Geo> {
 };
 
 struct SweepCost {
-  double search = 0, kernel = 0, full = 0;                // CPU time
-  double search_wall = 0, kernel_wall = 0, full_wall = 0; // wall time
+  double search = 0, kernel = 0, full = 0, gradient = 0;                     // CPU time
+  double search_wall = 0, kernel_wall = 0, full_wall = 0, gradient_wall = 0; // wall time
   long pairs = 0;
 };
 
@@ -78,14 +79,16 @@ inline SweepCost measure_sweep(csph::SphModel &model, int repeats)
     cost.kernel = best(cost.kernel_wall, [&] { model.sweep(dens); });
   });
   std::vector<double> f(std::size_t(model.layout().nfields) * model.size());
+  if (model.needs_velocity_gradient()) cost.gradient = best(cost.gradient_wall, [&] { model.velocity_gradient(); });
   cost.full = best(cost.full_wall, [&] { model.forces(f.data()); });
   return cost;
 }
 
-// Bytes held by the model's buffers: its particles, cell grid and sweep plan.
+// Bytes held by the model's buffers: its particles, cell grid, sweep plan and kept kernels.
 inline std::size_t model_bytes(const csph::SphModel &model)
 {
-  return model.particles().memory_bytes() + model.grid().memory_bytes() + model.sweep_plan().memory_bytes();
+  return model.particles().memory_bytes() + model.grid().memory_bytes() + model.sweep_plan().memory_bytes() +
+         model.kept_kernels_bytes();
 }
 
 } // namespace bench

@@ -88,6 +88,7 @@ PetscEventProfiler::PetscEventProfiler()
   PetscLogEventRegister("NeighbourSearch", id, &events_[int(Phase::neighbour_search)]);
   PetscLogEventRegister("PairKernel", id, &events_[int(Phase::pair_kernel)]);
   PetscLogEventRegister("EOSStrength", id, &events_[int(Phase::eos)]);
+  PetscLogEventRegister("VelocityGradient", id, &events_[int(Phase::velocity_gradient)]);
   PetscLogEventRegister("ForcesRates", id, &events_[int(Phase::forces)]);
   PetscLogEventRegister("StepLimits", id, &events_[int(Phase::step_limits)]);
 }

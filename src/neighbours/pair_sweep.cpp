@@ -94,7 +94,7 @@ std::size_t PairSweep::memory_bytes() const
   add(acc_);
   for (const SweepScratch &s : scratch_) {
     add(s.j);
-    for (const auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand}) add(*a);
+    for (const auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand, &s.u}) add(*a);
   }
   return b;
 }

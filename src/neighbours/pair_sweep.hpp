@@ -34,6 +34,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <omp.h>
@@ -42,10 +43,76 @@
 
 namespace csph {
 
-// Per-thread buffers of the sweep: one particle's partners and their kernels.
+// Per-thread buffers of the sweep: one particle's partners and their kernels,
+// a value per partner for the body's own use (u); the block being swept and
+// a position in it (for a PairCache).
 struct SweepScratch {
   std::vector<int> j;
-  std::vector<double> q2, w, q1, b, xi, i0e, cand;
+  std::vector<double> q2, w, q1, b, xi, i0e, cand, u;
+  int block = 0;
+  std::size_t cursor = 0;
+};
+
+// Values a body computed for the pairs of one sweep, kept for a later sweep
+// of the same plan and positions (which visits the same pairs, block by
+// block, in the same order): per block, the runs a body appended, read back
+// in the same order. The sweep sets SweepScratch::block and resets its
+// cursor at each block's start; what the runs hold is the body's business.
+// Each block keeps at most its budget of values (start()): from the first
+// run beyond it on, none of its later runs are kept, and the later sweep
+// finds them missing (find() = nullptr).
+struct PairCache {
+  struct Block {
+    std::unique_ptr<double[]> data; // uninitialised beyond size
+    std::size_t size = 0, capacity = 0, budget = 0;
+    bool full = false;
+  };
+  std::vector<Block> blocks;
+  bool replay = false;
+  // Empties it for recording a sweep whose block b keeps at most budget[b]
+  // values; keeps the memory.
+  void start(const std::vector<std::size_t> &budget)
+  {
+    blocks.resize(budget.size());
+    for (std::size_t b = 0; b < budget.size(); ++b) {
+      blocks[b].size = 0;
+      blocks[b].full = false;
+      blocks[b].budget = budget[b];
+    }
+    replay = false;
+  }
+  // Recording: room for the n values of the next run of block b (where they
+  // go), or nullptr when the block's budget is spent (from then on).
+  double *append(int b, std::size_t n)
+  {
+    Block &k = blocks[b];
+    if (k.full || k.size + n > k.budget) {
+      k.full = true;
+      return nullptr;
+    }
+    if (k.size + n > k.capacity) {
+      const std::size_t cap = std::min(k.budget, std::max({2 * k.capacity, k.size + n, std::size_t(4096)}));
+      std::unique_ptr<double[]> d(new double[cap]);
+      std::copy(k.data.get(), k.data.get() + k.size, d.get());
+      k.data = std::move(d);
+      k.capacity = cap;
+    }
+    double *at = k.data.get() + k.size;
+    k.size += n;
+    return at;
+  }
+  // Replaying: the n values of block b's run that started at `at`, or nullptr if it was not kept.
+  const double *find(int b, std::size_t at, std::size_t n) const
+  {
+    const Block &k = blocks[b];
+    return at + n <= k.size ? k.data.get() + at : nullptr;
+  }
+  std::size_t memory_bytes() const
+  {
+    std::size_t n = 0;
+    for (const Block &b : blocks) n += b.capacity * sizeof(double);
+    return n;
+  }
 };
 
 class PairSweep {
@@ -59,8 +126,9 @@ public:
   const std::vector<int> &blocks() const { return blocks_; }
   int begin() const { return blocks_.front(); }
   int end() const { return blocks_.back(); }
-  // The estimated work of sorted particle k (candidates + a constant).
+  // The estimated work of sorted particle k (candidates + a constant), and of k0 <= k < k1.
   double cost(int k) const { return double(cost_[k + 1] - cost_[k]); }
+  double cost(int k0, int k1) const { return double(cost_[k1] - cost_[k0]); }
 
   // Sweeps the planned share with body: positions x[d][k] (d < Body::kDim),
   // ghost flags, cutoff radius rc. Returns the number of pairs visited.
@@ -187,10 +255,12 @@ long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, co
   for (int blk = 0; blk < nb; ++blk) {
     SweepScratch &s = scratch_[omp_get_thread_num()];
     if (static_cast<int>(s.j.size()) < max_candidates_ + 1) {
-      for (auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand}) a->resize(max_candidates_ + 1);
+      for (auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand, &s.u}) a->resize(max_candidates_ + 1);
       s.j.resize(max_candidates_ + 1);
     }
     const int k0 = blocks_[blk], k1 = blocks_[blk + 1];
+    s.block = blk;
+    s.cursor = 0;
     double *acc = acc_.data();
     for (int k = k0; k < k1; ++k) body.init(k, acc + std::size_t(S) * k);
     if (k0 > 0) {

@@ -52,10 +52,32 @@ template <class Geo> struct BodyBase {
   {
     kern.template operator()<kRing>(q2, i, j, x[0], W, q1, b);
   }
-  // The kernels of k's partners js into the scratch buffers.
-  inline void kernels(int k, const int *js, const double *q2s, int n, SweepScratch &s) const
+  // A sweep's kernels kept for the next sweep of the same plan and positions
+  // (the velocity-gradient pass records them, the force sweep replays them).
+  PairCache *cache = nullptr;
+  // The kernels W, q1, b of k's partners js[0..n): evaluated into the
+  // scratch buffers (with a recording cache into the cache, while its
+  // budget lasts), or read back from a replaying cache (the same bits;
+  // evaluated where the recording stopped).
+  struct Kernels {
+    const double *w, *q1, *b;
+  };
+  inline Kernels kernels(int k, const int *js, const double *q2s, int n, SweepScratch &s) const
   {
-    kern.template batch<kRing>(n, q2s, k, x[0], js, s.w.data(), s.q1.data(), s.b.data(), s.xi.data(), s.i0e.data());
+    double *w = s.w.data(), *q1 = s.q1.data(), *b = s.b.data();
+    if (cache) {
+      const std::size_t at = s.cursor, len = 3 * std::size_t(n);
+      s.cursor += len;
+      if (cache->replay) {
+        if (const double *c = cache->find(s.block, at, len)) return {c, c + n, c + 2 * n};
+      } else if (double *c = cache->append(s.block, len)) { // recording: evaluated into the cache
+        w = c;
+        q1 = c + n;
+        b = c + 2 * n;
+      }
+    }
+    kern.template batch<kRing>(n, q2s, k, x[0], js, w, q1, b, s.xi.data(), s.i0e.data());
+    return {w, q1, b};
   }
 };
 
@@ -72,16 +94,14 @@ template <class Geo> struct DensityBody : BodyBase<Geo> {
   }
   inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
   {
-    B::kernels(k, fs, q2s, n, s); // xi = 2 r_k r_f / h^2: the same bits as 2 r_f r_k / h^2
-    const double *W = s.w.data();
+    const double *W = B::kernels(k, fs, q2s, n, s).w; // xi = 2 r_k r_f / h^2: the same bits as 2 r_f r_k / h^2
     double sum = a[0];
     for (int t = 0; t < n; ++t) sum += B::m[fs[t]] * W[t];
     a[0] = sum;
   }
   inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
   {
-    B::kernels(k, js, q2s, n, s);
-    const double *W = s.w.data();
+    const double *W = B::kernels(k, js, q2s, n, s).w;
     const double *m = B::m;
     const double mk = m[k];
     double sum = acc[k];
@@ -135,7 +155,11 @@ struct RateRows {
 // partners accumulate in two lanes (even and odd partners) added at the
 // end: a fixed order, whatever the blocking.
 // Switched: the viscosity with the dissipation switches (velocity gradients
-// and Balsara factors from the gradient pass, pair::switched_viscosity).
+// and Balsara factors from the gradient pass, pair::switched_viscosity). The
+// switched <U.x> of a particle's partners (pair::switched_dot: the gradients'
+// projections and the limiter, a chain of divisions) is computed first, in
+// a loop of its own whose pairs are independent, into SweepScratch::u; the
+// pair loop then reads it (the same values as computed in place).
 template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase<Geo> {
   using B = BodyBase<Geo>;
   using v2d = pair::v2d;
@@ -143,7 +167,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
   static constexpr bool kRing = B::kRing;
   static constexpr int kStride = 8;
   static constexpr int kD = 3, kVisc = 4, kHeat = 5, kMu = 6;
-  static constexpr int kGrad = Switched ? D * D + (kRing ? 1 : 0) : 1; // the gradient's width
+  static constexpr int kGrad = D * D + (kRing ? 1 : 0); // the gradient's width (Switched)
   const double *c = nullptr, *rho = nullptr, *e = nullptr, *sig = nullptr;
   pair::Coefficients k_{};
   RateRows out{};
@@ -162,7 +186,10 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
 
   template <class V> struct P { // one particle (or two)
     V x[D], v[D], m, c, rho, sig, e;
-    V g[kGrad], f; // Switched: velocity gradient, Balsara factor
+    V f; // Switched: Balsara factor
+  };
+  template <class V> struct PG { // what the switched <U.x> needs of one particle (or two)
+    V x[D], v[D], g[kGrad];
   };
   // What a pair adds to one side's sums: += acc[d], dsum; -= visc, heat; max= negmu.
   template <class V> struct Terms {
@@ -180,10 +207,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     q.rho = rho[i];
     q.sig = sig[i];
     q.e = Heat ? e[i] : 0.0;
-    if constexpr (Switched) {
-      for (int u = 0; u < kGrad; ++u) q.g[u] = B::grad[std::size_t(kGrad) * i + u];
-      q.f = B::bal[i];
-    }
+    if constexpr (Switched) q.f = B::bal[i];
     return q;
   }
   inline P<v2d> load2(int i, int j) const
@@ -198,10 +222,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     q.rho = v2d{rho[i], rho[j]};
     q.sig = v2d{sig[i], sig[j]};
     q.e = Heat ? v2d{e[i], e[j]} : v2d{};
-    if constexpr (Switched) {
-      for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{B::grad[std::size_t(kGrad) * i + u], B::grad[std::size_t(kGrad) * j + u]};
-      q.f = v2d{B::bal[i], B::bal[j]};
-    }
+    if constexpr (Switched) q.f = v2d{B::bal[i], B::bal[j]};
     return q;
   }
   static inline P<v2d> splat(const P<double> &a)
@@ -216,11 +237,69 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     q.rho = v2d{a.rho, a.rho};
     q.sig = v2d{a.sig, a.sig};
     q.e = v2d{a.e, a.e};
-    if constexpr (Switched) {
-      for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{a.g[u], a.g[u]};
-      q.f = v2d{a.f, a.f};
-    }
+    if constexpr (Switched) q.f = v2d{a.f, a.f};
     return q;
+  }
+  inline PG<double> load_g(int i) const
+  {
+    PG<double> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = B::x[d][i];
+      q.v[d] = B::v[d][i];
+    }
+    for (int u = 0; u < kGrad; ++u) q.g[u] = B::grad[std::size_t(kGrad) * i + u];
+    return q;
+  }
+  inline PG<v2d> load_g2(int i, int j) const
+  {
+    PG<v2d> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{B::x[d][i], B::x[d][j]};
+      q.v[d] = v2d{B::v[d][i], B::v[d][j]};
+    }
+    for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{B::grad[std::size_t(kGrad) * i + u], B::grad[std::size_t(kGrad) * j + u]};
+    return q;
+  }
+  static inline PG<v2d> splat_g(const PG<double> &a)
+  {
+    PG<v2d> q;
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{a.x[d], a.x[d]};
+      q.v[d] = v2d{a.v[d], a.v[d]};
+    }
+    for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{a.g[u], a.g[u]};
+    return q;
+  }
+
+  // The switched <U.x> of pair (I, J), I the first (pair::switched_dot).
+  template <class V>
+  static inline __attribute__((always_inline)) V switched_dot(const PG<V> &I, const PG<V> &J, V q2, V q1, V b,
+                                                              const pair::Coefficients &K)
+  {
+    const pair::PairGeometry<V, D> g = pair::pair_geometry<kRing, D>(I.x, J.x, I.v, J.v, q2, q1);
+    return pair::switched_dot<kRing, D>(g, I.g, J.g, I.x[0], J.x[0], q1, b, K);
+  }
+  // The switched <U.x> of k's pairs with ps[0..n) into u: pairs (k, p) when
+  // KFirst, else (p, k) (the orientation of the pair's own sweep).
+  template <bool KFirst>
+  inline void switched_dots(int k, const int *ps, const double *q2s, int n, const typename B::Kernels &kn,
+                            double *__restrict u) const
+  {
+    const pair::Coefficients K = k_;
+    const PG<double> A1 = load_g(k);
+    const PG<v2d> A = splat_g(A1);
+    int t = 0;
+    for (; t + 1 < n; t += 2) {
+      const PG<v2d> Q = load_g2(ps[t], ps[t + 1]);
+      const v2d q2{q2s[t], q2s[t + 1]}, q1{kn.q1[t], kn.q1[t + 1]}, b{kn.b[t], kn.b[t + 1]};
+      const v2d r = KFirst ? switched_dot(A, Q, q2, q1, b, K) : switched_dot(Q, A, q2, q1, b, K);
+      u[t] = r[0];
+      u[t + 1] = r[1];
+    }
+    if (t < n) {
+      const PG<double> Q = load_g(ps[t]);
+      u[t] = KFirst ? switched_dot(A1, Q, q2s[t], kn.q1[t], kn.b[t], K) : switched_dot(Q, A1, q2s[t], kn.q1[t], kn.b[t], K);
+    }
   }
 
   // One particle's side of a pair with partner Q: d^r = dA (d_i^r or d_j^r),
@@ -240,18 +319,16 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     t.heat = Heat ? pair::heat_conduction(Q.m, hq, de) : V{}; // eq. (40)
   }
   // Pair (i, j), i the first: the terms of i's side (ti) and of j's side (tj).
-  // (b: the kernel's b, used by the switched viscosity only.)
+  // (udot: the pair's switched <U.x>, used by the switched viscosity only.)
   template <class V, bool SideI, bool SideJ>
   static inline __attribute__((always_inline)) void terms(const P<V> &I, const P<V> &J, V q2, V W, V q1,
                                                           const pair::Coefficients &K, Terms<V> &ti, Terms<V> &tj,
-                                                          V b = V{})
+                                                          V udot = V{})
   {
     const pair::PairGeometry<V, D> g = pair::pair_geometry<kRing, D>(I.x, J.x, I.v, J.v, q2, q1);
     pair::Viscosity<V> q;
-    if constexpr (Switched)
-      q = pair::switched_viscosity<kRing, D>(g, I.g, J.g, I.f, J.f, I.x[0], J.x[0], q1, b, I.c, J.c, I.rho, J.rho, K);
-    else
-      q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
+    if constexpr (Switched) q = pair::switched_viscosity(udot, g.dist2, I.f, J.f, I.c, J.c, I.rho, J.rho, K);
+    else q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
     const V PU = pair::viscous_heating(q.Pi, g.Udd, K);
     const V sij = I.sig + J.sig + q.Pi;
     V hq{}, de{};
@@ -302,37 +379,44 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
       double W, q1, b;
       B::kernel(0.0, k, k, W, q1, b);
       const P<double> I = load(k);
+      double udot = 0.0;
+      if constexpr (Switched) {
+        const PG<double> G = load_g(k);
+        udot = switched_dot(G, G, 0.0, q1, b, k_);
+      }
       Terms<double> ti, tj;
-      terms<double, true, false>(I, I, 0.0, W, q1, k_, ti, tj, b);
+      terms<double, true, false>(I, I, 0.0, W, q1, k_, ti, tj, udot);
       add(a, ti, 0, k_.hoop);
     }
   }
   // k's side of pairs (f, k): the same operations as in f's sweep, so the same bits.
   inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
   {
-    B::kernels(k, fs, q2s, n, s);
-    const double *__restrict W = s.w.data();
-    const double *__restrict Q = s.q1.data();
+    const typename B::Kernels kn = B::kernels(k, fs, q2s, n, s);
+    const double *__restrict W = kn.w;
+    const double *__restrict Q = kn.q1;
     const pair::Coefficients K = k_;
-    const double *__restrict Bb = s.b.data();
+    const double *__restrict U = s.u.data();
+    if constexpr (Switched) switched_dots<false>(k, fs, q2s, n, kn, s.u.data());
     const P<double> J = load(k);
     double ak[kStride];
     for (int q = 0; q < kStride; ++q) ak[q] = a[q];
     for (int t = 0; t < n; ++t) {
       const P<double> I = load(fs[t]);
       Terms<double> ti, tj;
-      terms<double, false, true>(I, J, q2s[t], W[t], Q[t], K, ti, tj, Switched ? Bb[t] : 0.0);
+      terms<double, false, true>(I, J, q2s[t], W[t], Q[t], K, ti, tj, Switched ? U[t] : 0.0);
       add(ak, tj, 0, true);
     }
     for (int q = 0; q < kStride; ++q) a[q] = ak[q];
   }
   inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
   {
-    B::kernels(k, js, q2s, n, s);
-    const double *__restrict W = s.w.data();
-    const double *__restrict Q = s.q1.data();
+    const typename B::Kernels kn = B::kernels(k, js, q2s, n, s);
+    const double *__restrict W = kn.w;
+    const double *__restrict Q = kn.q1;
     const pair::Coefficients K = k_;
-    const double *__restrict Bb = s.b.data();
+    const double *__restrict U = s.u.data();
+    if constexpr (Switched) switched_dots<true>(k, js, q2s, n, kn, s.u.data());
     const P<double> I1 = load(k);
     const P<v2d> I = splat(I1);
     double *ak = acc + std::size_t(kStride) * k;
@@ -344,7 +428,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
       const P<v2d> J = load2(j0, j1);
       Terms<v2d> ti, tj;
       terms<v2d, true, true>(I, J, v2d{q2s[t], q2s[t + 1]}, v2d{W[t], W[t + 1]}, v2d{Q[t], Q[t + 1]}, K, ti, tj,
-                             Switched ? v2d{Bb[t], Bb[t + 1]} : v2d{});
+                             Switched ? v2d{U[t], U[t + 1]} : v2d{});
       add2(a2, ti);
       if (t < split) add(acc + std::size_t(kStride) * j0, tj, 0, true);
       if (t + 1 < split) add(acc + std::size_t(kStride) * j1, tj, 1, true);
@@ -355,7 +439,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
       const int j = js[t];
       const P<double> J = load(j);
       Terms<double> ti, tj;
-      terms<double, true, true>(I1, J, q2s[t], W[t], Q[t], K, ti, tj, Switched ? Bb[t] : 0.0);
+      terms<double, true, true>(I1, J, q2s[t], W[t], Q[t], K, ti, tj, Switched ? U[t] : 0.0);
       add(tail, ti, 0, true);
       if (t < split) add(acc + std::size_t(kStride) * j, tj, 0, true);
     }
@@ -481,7 +565,8 @@ struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
     const pair::PairGeometry<double, 2> g = pair::pair_geometry<true, 2>(I.x, J.x, I.v, J.v, q2, q1);
     pair::Viscosity<double> q;
     if constexpr (Switched)
-      q = pair::switched_viscosity<true, 2>(g, I.g, J.g, I.f, J.f, I.x[0], J.x[0], q1, b, I.c, J.c, I.rho, J.rho, K);
+      q = pair::switched_viscosity(pair::switched_dot<true, 2>(g, I.g, J.g, I.x[0], J.x[0], q1, b, K), g.dist2, I.f,
+                                   J.f, I.c, J.c, I.rho, J.rho, K);
     else
       q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
     const double PU = pair::viscous_heating(q.Pi, g.Udd, K);
@@ -511,10 +596,10 @@ struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
   }
   inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
   {
-    kernels(k, fs, q2s, n, s);
-    const double *__restrict W = s.w.data();
-    const double *__restrict Q = s.q1.data();
-    const double *__restrict Bf = s.b.data();
+    const Kernels kn = kernels(k, fs, q2s, n, s);
+    const double *__restrict W = kn.w;
+    const double *__restrict Q = kn.q1;
+    const double *__restrict Bf = kn.b;
     const pair::Coefficients K = k_;
     const P J = load(k);
     double ak[kStride];
@@ -527,10 +612,10 @@ struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
   }
   inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
   {
-    kernels(k, js, q2s, n, s);
-    const double *__restrict W = s.w.data();
-    const double *__restrict Q = s.q1.data();
-    const double *__restrict Bf = s.b.data();
+    const Kernels kn = kernels(k, js, q2s, n, s);
+    const double *__restrict W = kn.w;
+    const double *__restrict Q = kn.q1;
+    const double *__restrict Bf = kn.b;
     const pair::Coefficients K = k_;
     const P I = load(k);
     double ak[kStride];

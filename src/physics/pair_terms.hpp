@@ -37,6 +37,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "physics/options.hpp"
 
@@ -140,6 +141,20 @@ inline __attribute__((always_inline)) Viscosity<V> artificial_viscosity(V dot, V
 // gives G[a] = M[a]^T A_a exactly, for any set of partners: the gradient is
 // the solution of M[a]^T A_a = G[a] (velocity_gradient_solve). Rings store M
 // for the radial component and the axial ones (two matrices), Cartesian one.
+// dst[c] += a * x[c], c < n: two lanes at a time (each lane the scalar
+// operation: the same bits as the scalar loop).
+template <int n> inline void add_scaled(double *__restrict dst, double a, const double *__restrict x)
+{
+  int c = 0;
+  for (; c + 1 < n; c += 2) {
+    v2d d, v;
+    std::memcpy(&d, dst + c, sizeof d);
+    std::memcpy(&v, x + c, sizeof v);
+    d += a * v;
+    std::memcpy(dst + c, &d, sizeof d);
+  }
+  if constexpr (n % 2 == 1) dst[n - 1] += a * x[n - 1];
+}
 template <bool Ring, int D> struct GradientMoments {
   static constexpr int kMatrices = Ring && D > 1 ? 2 : 1;
   static constexpr int kSize = D * D + kMatrices * D * D; // G, then the matrices
@@ -157,16 +172,12 @@ inline void velocity_gradient_moments(const double *xA, const double *xQ, const 
     for (int c = 1; c < D; ++c) P[c] = R1 * Delta[c];       // <cos theta> (z_Q - z_A)
   }
   double *G = s, *M0 = s + D * D, *M1 = s + (GradientMoments<Ring, D>::kMatrices == 2 ? 2 * D * D : D * D);
-  for (int a = 0; a < D; ++a) {
-    const double *Pa = a == 0 ? P : E;
-    const double dv = w * (vQ[a] - vA[a]);
-    for (int c = 0; c < D; ++c) G[a * D + c] += dv * Pa[c];
+  for (int a = 0; a < D; ++a) add_scaled<D>(G + a * D, w * (vQ[a] - vA[a]), a == 0 ? P : E); // G[a][c] += dv_a P^a_c
+  for (int c1 = 0; c1 < D; ++c1) {
+    const double wd = w * Delta[c1];
+    add_scaled<D>(M0 + c1 * D, wd, P); // M[0][c1][c] += w Delta_c1 P_c
+    if constexpr (GradientMoments<Ring, D>::kMatrices == 2) add_scaled<D>(M1 + c1 * D, wd, E);
   }
-  for (int c1 = 0; c1 < D; ++c1)
-    for (int c = 0; c < D; ++c) {
-      M0[c1 * D + c] += w * Delta[c1] * P[c];
-      if constexpr (GradientMoments<Ring, D>::kMatrices == 2) M1[c1 * D + c] += w * Delta[c1] * E[c];
-    }
 }
 
 // The ring average of x_ij . A_A . x_ij for side A of a pair (x_ij = x_A - x_Q
@@ -175,7 +186,7 @@ inline void velocity_gradient_moments(const double *xA, const double *xQ, const 
 // = dr^2 + 2 r_A r_Q q1 - r_Q^2 b and <(r_Q sin)^2> = r_Q^2 b, the hoop rate H
 // takes the ring part of <U.x> (eq. 39's (r_i U_j^r + U_i^r r_j) q1).
 template <bool Ring, int D, class V>
-inline V projected_gradient(const V *gA, V HA, const V *dx, V dA, V rA, V rQ, V q1, V b)
+inline __attribute__((always_inline)) V projected_gradient(const V *gA, V HA, const V *dx, V dA, V rA, V rQ, V q1, V b)
 {
   V rad2 = dx[0] * dx[0];
   if constexpr (Ring) rad2 += 2.0 * rA * rQ * q1 - rQ * rQ * b;
@@ -190,7 +201,7 @@ inline V projected_gradient(const V *gA, V HA, const V *dx, V dA, V rA, V rQ, V 
 
 // The slope limiter of the pair, symmetric in i, j: phi(min(Qi/Qj, Qj/Qi))
 // with van Leer phi(r) = (r + |r|) / (1 + |r|) or minmod phi(r) = max(0, min(1, r)).
-template <class V> inline V slope_limiter(V Qi, V Qj, PhysicsOptions::Limiter kind)
+template <class V> inline __attribute__((always_inline)) V slope_limiter(V Qi, V Qj, PhysicsOptions::Limiter kind)
 {
   const V tiny = V{} + 1e-30;
   auto safe = [&](V a) { return a < 0.0 ? -vmax(-a, tiny) : vmax(a, tiny); }; // sgn(a) max(|a|, 1e-30)
@@ -205,7 +216,7 @@ template <class V> inline V slope_limiter(V Qi, V Qj, PhysicsOptions::Limiter ki
 // limiter, v_i* = v_i - phi A_i x_ij / 2, v_j* = v_j + phi A_j x_ij / 2, so
 // <U*.x> = <U.x> - phi (Q_i + Q_j) / 2: the mu_ij of eq. (39) then uses
 // <U*.x>. Symmetric in i, j (the pair stays antisymmetric).
-template <class V> inline V limited_dot(V dot, V Qi, V Qj, PhysicsOptions::Limiter kind)
+template <class V> inline __attribute__((always_inline)) V limited_dot(V dot, V Qi, V Qj, PhysicsOptions::Limiter kind)
 {
   return dot - 0.5 * slope_limiter(Qi, Qj, kind) * (Qi + Qj);
 }
@@ -217,24 +228,30 @@ inline double balsara_factor(double div, double curl, double c, double h)
   return std::abs(div) / (std::abs(div) + std::abs(curl) + 1e-4 * c / h);
 }
 
-// The viscosity of eq. (39) with the switches of K: mu_ij from the limited
-// <U*.x> (limited_dot) and Pi times the pair's Balsara factor (fI + fJ) / 2.
+// The <U.x> the switched viscosity uses: with a limiter the limited <U*.x>
+// (limited_dot of the pair's projected gradients), else eq. (39)'s g.dot.
 // gI, gJ: the particles' gradients (then, for rings, the hoop rate).
 template <bool Ring, int D, class V>
-inline Viscosity<V> switched_viscosity(const PairGeometry<V, D> &g, const V *gI, const V *gJ, V fI, V fJ, V rI,
-                                       V rJ, V q1, V b, V ci, V cj, V rhoi, V rhoj, const Coefficients &K)
+inline __attribute__((always_inline)) V switched_dot(const PairGeometry<V, D> &g, const V *gI, const V *gJ, V rI, V rJ,
+                                                     V q1, V b, const Coefficients &K)
 {
-  V dot = g.dot;
-  if (K.limiter != PhysicsOptions::Limiter::none) {
-    V mdx[D]; // x_j - x_i
-    for (int d = 0; d < D; ++d) mdx[d] = -g.dx[d];
-    V HI{}, HJ{};
-    if constexpr (Ring) HI = gI[D * D], HJ = gJ[D * D];
-    const V Qi = projected_gradient<Ring, D>(gI, HI, g.dx, g.di0, rI, rJ, q1, b);
-    const V Qj = projected_gradient<Ring, D>(gJ, HJ, mdx, g.dj0, rJ, rI, q1, b);
-    dot = limited_dot(dot, Qi, Qj, K.limiter);
-  }
-  Viscosity<V> q = artificial_viscosity(dot, g.dist2, ci, cj, rhoi, rhoj, K);
+  if (K.limiter == PhysicsOptions::Limiter::none) return g.dot;
+  V mdx[D]; // x_j - x_i
+  for (int d = 0; d < D; ++d) mdx[d] = -g.dx[d];
+  V HI{}, HJ{};
+  if constexpr (Ring) HI = gI[D * D], HJ = gJ[D * D];
+  const V Qi = projected_gradient<Ring, D>(gI, HI, g.dx, g.di0, rI, rJ, q1, b);
+  const V Qj = projected_gradient<Ring, D>(gJ, HJ, mdx, g.dj0, rJ, rI, q1, b);
+  return limited_dot(g.dot, Qi, Qj, K.limiter);
+}
+
+// The viscosity of eq. (39) with the switches of K: mu_ij from the pair's
+// switched_dot and Pi times the pair's Balsara factor (fI + fJ) / 2.
+template <class V>
+inline __attribute__((always_inline)) Viscosity<V> switched_viscosity(V dot, V dist2, V fI, V fJ, V ci, V cj, V rhoi,
+                                                                      V rhoj, const Coefficients &K)
+{
+  Viscosity<V> q = artificial_viscosity(dot, dist2, ci, cj, rhoi, rhoj, K);
   if (K.balsara) q.Pi *= 0.5 * (fI + fJ); // Balsara: the pair's mean factor
   return q;
 }

@@ -161,6 +161,7 @@ void SphModel::bin(const double *u)
 {
   if (!axes_chosen_) choose_cell_axes(u, n_);
   Timed timer(profiler_, Phase::neighbour_search);
+  pair_cache_.replay = false; // new positions: the kept kernels are not theirs
   P_.load_positions(u, n_, layout_, bc_);
   P_.make_images(bc_);
   const int dim = layout_.dim;
@@ -208,7 +209,7 @@ void SphModel::share_field(Field f, std::vector<double> &values) const
 
 void SphModel::complete_field(Field f, const double *values)
 {
-  Timed timer(profiler_, f == Field::density ? Phase::pair_kernel : Phase::forces);
+  Timed timer(profiler_, f == Field::density ? Phase::pair_kernel : Phase::velocity_gradient);
   int w = 0;
   double *a = field_data(f, &w);
   const int k0 = sweep_.begin(), k1 = sweep_.end();

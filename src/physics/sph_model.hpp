@@ -15,7 +15,7 @@
 //      complete_density the other particles' densities, handed in, and the ghosts'
 //   3. equation_of_state pressure, sound speed, sigma / rho^2      (Phase::eos)
 //      velocity_gradient each particle's velocity gradient, only with the dissipation
-//                       switches (physics/velocity_gradient.hpp)  (Phase::forces)
+//                       switches (physics/velocity_gradient.hpp)  (Phase::velocity_gradient)
 //   4. forces           the pair sweep: momentum, energy, strain rates, viscosity,
 //                       heat flux, and the rates in state order   (Phase::forces)
 //   5. limit_steps      the stable-step ingredients of the share     (Phase::step_limits)
@@ -55,10 +55,14 @@ struct StepLimits {
 //   pair_kernel: with summation density, the density sweep (search + kernel
 //     + sums); empty with continuity density;
 //   eos: equation of state;
+//   velocity_gradient: with the dissipation switches, the velocity-gradient
+//     pass (its own sweep: search, kernel, moments; the kernels kept for the
+//     force sweep) and the ghosts' gradients and Balsara factors;
 //   forces: the force sweep (search, kernel and interaction of every pair
-//     in one pass: no pair list is stored) and the rates in state order;
+//     in one pass: no pair list is stored; with the switches the kernels of
+//     the velocity-gradient pass) and the rates in state order;
 //   step_limits: the stable-step ingredients.
-enum class Phase { neighbour_search, pair_kernel, eos, forces, step_limits, count };
+enum class Phase { neighbour_search, pair_kernel, eos, velocity_gradient, forces, step_limits, count };
 
 class Profiler {
 public:
@@ -99,6 +103,18 @@ public:
   // with complete_field(Field::velocity_gradient, ...) after it).
   bool needs_velocity_gradient() const { return opt_.av_switches(); }
   void velocity_gradient();
+  // The pair kernels the velocity-gradient pass kept for the force sweep of
+  // the same evaluation (the same plan and positions, hence the same pairs
+  // in the same order): nullptr unless the last velocity_gradient() was
+  // after the last bin().
+  PairCache *kept_kernels() { return pair_cache_.replay ? &pair_cache_ : nullptr; }
+  // It keeps W, q1 and b of up to this many pairs per particle on average
+  // (beyond, the force sweep evaluates them again): at most
+  // 3 * 8 * kKeptPairsPerParticle bytes per particle swept (the start-up
+  // memory estimate counts them). The spherical Noh reaches 143 pairs per
+  // particle at t = 60 (12 at t = 0).
+  static constexpr int kKeptPairsPerParticle = 128;
+  std::size_t kept_kernels_bytes() const { return pair_cache_.memory_bytes(); }
   void forces(double *f);
   // A per-particle field the passes compute for the share and a domain
   // completes from the other processes (share_densities / complete_density
@@ -220,6 +236,7 @@ private:
   Particles P_;     // of the last bin()
   CellGrid grid_;
   PairSweep sweep_; // planned over the share
+  PairCache pair_cache_; // the velocity-gradient pass's kernels (kept_kernels)
   bool has_domain_ = false;
   Domain domain_;
   CellGrid::Rows rows_; // of the domain's frame

@@ -3,6 +3,9 @@
 // selects a switch (the default's force sweep is in sph_model.cpp).
 #include "physics/velocity_gradient.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include <omp.h>
 
 #include "physics/geometry.hpp"
@@ -20,7 +23,7 @@ int SphModel::width(Field f) const
 // domain every particle's, and the ghosts' and Balsara factors with it.
 void SphModel::velocity_gradient()
 {
-  if (profiler_) profiler_->begin(Phase::forces);
+  if (profiler_) profiler_->begin(Phase::velocity_gradient);
   P_.grad.assign(std::size_t(width(Field::velocity_gradient)) * P_.ntot, 0.0);
   P_.balsara.assign(P_.ntot, 1.0);
   dispatch(opt_.geometry, [&](auto geo) {
@@ -29,10 +32,22 @@ void SphModel::velocity_gradient()
     body.vol = P_.vol.data();
     body.ghost = P_.ghost.data();
     body.grad = P_.grad.data();
+    // The kernels kept for the force sweep (kept_kernels): 3 values for each
+    // of kKeptPairsPerParticle pairs per particle of the share, shared out
+    // among the blocks in proportion to their estimated work.
+    const std::vector<int> &bl = sweep_.blocks();
+    const double values = 3.0 * kKeptPairsPerParticle * (bl.back() - bl.front());
+    const double work = std::max(1.0, sweep_.cost(bl.front(), bl.back()));
+    std::vector<std::size_t> budget(bl.size() - 1);
+    for (std::size_t b = 0; b < budget.size(); ++b)
+      budget[b] = static_cast<std::size_t>(values * (sweep_.cost(bl[b], bl[b + 1]) / work));
+    pair_cache_.start(budget);
+    body.cache = &pair_cache_;
     sweep(body);
+    pair_cache_.replay = true;
   });
   if (!has_domain_) gradient_to_ghosts(); // every particle is in the share
-  if (profiler_) profiler_->end(Phase::forces);
+  if (profiler_) profiler_->end(Phase::velocity_gradient);
 }
 
 // Ghosts take their source's gradient (a mirror image mirrored); then every
@@ -65,6 +80,7 @@ long switched_force_sweep(SphModel &model, const pair::Coefficients &co, const R
     if constexpr (decltype(strength)::value) {
       auto run = [&](auto body) {
         body.bind(model.particles(), model.pair_kernel(), co, out, model.materials());
+        body.cache = model.kept_kernels();
         return model.sweep(body);
       };
       if (opt.artificial_stress > 0.0) return run(SolidBody<decltype(heat)::value, true, true>{});
@@ -72,6 +88,7 @@ long switched_force_sweep(SphModel &model, const pair::Coefficients &co, const R
     } else {
       GasBody<decltype(geo), decltype(heat)::value, true> body;
       body.bind(model.particles(), model.pair_kernel(), co, out);
+      body.cache = model.kept_kernels(); // the velocity-gradient pass's kernels of the same pairs
       return model.sweep(body);
     }
   });

@@ -15,6 +15,7 @@
 // div v = trace A (+ v_r / r); curl v: RZ the azimuthal vorticity
 // dv_r/dz - dv_z/dr, planar 2D dv_y/dx - dv_x/dy, 3D |curl v|, 1D 0.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -115,17 +116,22 @@ template <class Geo> struct GradientBody : BodyBase<Geo> {
   }
   inline void seconds(int k, const int *fs, const double *q2s, int n, SweepScratch &s, double *a) const
   {
-    B::kernels(k, fs, q2s, n, s);
-    for (int t = 0; t < n; ++t) side(k, fs[t], s.w[t], s.q1[t], s.b[t], a);
+    const typename B::Kernels kn = B::kernels(k, fs, q2s, n, s);
+    double ak[kStride]; // k's sums, local
+    std::copy(a, a + kStride, ak);
+    for (int t = 0; t < n; ++t) side(k, fs[t], kn.w[t], kn.q1[t], kn.b[t], ak);
+    std::copy(ak, ak + kStride, a);
   }
   inline void first(int k, const int *js, const double *q2s, int n, int split, SweepScratch &s, double *acc) const
   {
-    B::kernels(k, js, q2s, n, s);
-    double *ak = acc + std::size_t(kStride) * k;
+    const typename B::Kernels kn = B::kernels(k, js, q2s, n, s);
+    double ak[kStride]; // k's sums, local (the partners' are others)
+    std::copy(acc + std::size_t(kStride) * k, acc + std::size_t(kStride) * (k + 1), ak);
     for (int t = 0; t < n; ++t) {
-      side(k, js[t], s.w[t], s.q1[t], s.b[t], ak);
-      if (t < split) side(js[t], k, s.w[t], s.q1[t], s.b[t], acc + std::size_t(kStride) * js[t]);
+      side(k, js[t], kn.w[t], kn.q1[t], kn.b[t], ak);
+      if (t < split) side(js[t], k, kn.w[t], kn.q1[t], kn.b[t], acc + std::size_t(kStride) * js[t]);
     }
+    std::copy(ak, ak + kStride, acc + std::size_t(kStride) * k);
   }
   inline void finish(int k, const double *a) const
   {

@@ -10,11 +10,17 @@
 //     every pair (the reconstructed velocities agree at the midpoints), the
 //     paper's does not;
 //   - the Balsara factor: ~1 in compression, ~0 in shear;
-//   - momentum and energy are conserved to round-off with every switch on.
+//   - momentum and energy are conserved to round-off with every switch on;
+//   - the force sweep on the kernels the gradient pass kept (all of them, or
+//     as many as the budget allows) gives the same bits as one evaluating
+//     them itself, on 1 and 3 threads.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <random>
+
+#include <omp.h>
 
 #include "kernel/ring_bessel.hpp"
 #include "physics/sph_model.hpp"
@@ -225,4 +231,52 @@ TEST_CASE("momentum and energy are conserved to round-off with the switches on",
     if (c.g != Geometry::cyl1d) CHECK(std::abs(B.momentum) < 1e-13 * B.momentum_scale);
     CHECK(std::abs(B.power) < 1e-12 * B.power_scale);
   }
+}
+
+TEST_CASE("the kept pair kernels give the force sweep the bits of evaluating them again", "[switches][cache]")
+{
+  const int saved = omp_get_max_threads();
+  // 1.5 per h: ~35 pairs per particle, every kernel kept; 4 per h: ~250, the
+  // budget (SphModel::kKeptPairsPerParticle) runs out and the rest are evaluated again.
+  for (const double pph : {1.5, 4.0})
+    for (const Geometry g : {Geometry::rz, Geometry::planar2d}) {
+      Block b = make_block(g, 1.0, pph, 64.0 / pph, 48.0 / pph, true); // 6,144 (rz) or 12,288 particles: 6 blocks on 3 threads
+      b.opt.alpha = 1.0;
+      b.opt.beta = 2.0;
+      b.opt.g1 = 0.1;
+      b.opt.g2 = 2.0;
+      b.opt.av_limiter = PhysicsOptions::Limiter::vanleer;
+      b.opt.av_balsara = true;
+      std::vector<double> u = jittered(b, 11, 0.2 / pph);
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<double> U(-1.0, 1.0);
+      const StateLayout &Ly = b.layout;
+      for (int i = 0; i < b.init.constants.size(); ++i) {
+        double *ui = &u[size_t(Ly.nfields) * i];
+        for (int d = 0; d < Ly.dim; ++d) ui[Ly.vel + d] = -0.1 * ui[Ly.pos + d] + 0.1 * U(rng);
+      }
+      std::vector<double> first;
+      for (const int threads : {1, 3}) {
+        omp_set_num_threads(threads);
+        INFO(geometry_name(g) << ", " << pph << " per h, " << threads << " thread(s)");
+        SphModel model(b.opt, b.layout, b.materials, b.init.constants);
+        std::vector<double> kept(u.size()), again(u.size());
+        model.rhs(u.data(), kept.data()); // the force sweep on the gradient pass's kernels
+        REQUIRE(model.kept_kernels() != nullptr);
+        if (threads > 1) CHECK(model.sweep_plan().blocks().size() > 3); // several blocks, each with its budget
+        const double bytes = double(model.kept_kernels_bytes()), pairs = double(model.pair_count());
+        const double budget = 24.0 * SphModel::kKeptPairsPerParticle * model.particles().ntot;
+        CHECK(bytes <= budget);
+        if (pph < 2.0) CHECK(bytes >= 24.0 * pairs); // all kept
+        else CHECK(bytes < 24.0 * pairs);            // some
+        model.bin(u.data()); // the same state binned again: nothing kept, the gradients are the last pass's
+        CHECK(model.kept_kernels() == nullptr);
+        model.equation_of_state();
+        model.forces(again.data());
+        CHECK(std::memcmp(kept.data(), again.data(), sizeof(double) * kept.size()) == 0);
+        if (first.empty()) first = kept;
+        else CHECK(std::memcmp(first.data(), kept.data(), sizeof(double) * kept.size()) == 0);
+      }
+    }
+  omp_set_num_threads(saved);
 }
