@@ -9,7 +9,7 @@
 set(CSPH_BENCH_DIR ${CMAKE_BINARY_DIR}/bench)
 set(CSPH_BENCH_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_WAIT_POLICY=PASSIVE")
 
-foreach(name bench_pairs bench_scaling bench_memory bench_snapshot)
+foreach(name bench_pairs bench_scaling bench_memory bench_snapshot bench_passes)
   add_executable(${name} bench/${name}.cpp)
   target_link_libraries(${name} PRIVATE csph_core)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CSPH_BENCH_DIR})
@@ -22,8 +22,8 @@ add_test(NAME bench_scaling COMMAND bench_scaling --out ${CSPH_BENCH_DIR}/scalin
 # Peak RSS per particle at 1e6 particles, in-process (~20 s) and of the real program (~1 minute).
 add_test(NAME bench_memory COMMAND bench_memory --out ${CSPH_BENCH_DIR}/memory.txt)
 add_test(NAME bench_memory_csph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/memory_csph.sh $<TARGET_FILE:csph> ${CSPH_BENCH_DIR})
-# (bench_snapshot FILE.h5: the cost on a saved state, e.g. a late-time Noh
-# snapshot; a tool, not a test: it needs an output file.)
+# (bench_snapshot FILE.h5 and bench_passes FILE.h5: the cost on a saved state,
+# e.g. a late-time Noh snapshot; tools, not tests: they need an output file.)
 # Spherical Noh on 1 and 2 threads (h = 1.4: ~2 minutes; CSPH_BENCH_FULL=1: h = 0.7).
 add_test(NAME bench_noh_spherical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/noh_spherical.sh $<TARGET_FILE:csph> ${CSPH_BENCH_DIR})
 set_tests_properties(bench_pairs bench_scaling bench_memory bench_memory_csph bench_noh_spherical
@@ -39,4 +39,4 @@ add_custom_target(bench_memory_csph
 add_custom_target(bench
   COMMAND ${CMAKE_CTEST_COMMAND} -L bench --output-on-failure
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-  DEPENDS csph bench_pairs bench_scaling bench_memory bench_snapshot USES_TERMINAL)
+  DEPENDS csph bench_pairs bench_scaling bench_memory bench_snapshot bench_passes USES_TERMINAL)

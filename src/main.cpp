@@ -238,7 +238,7 @@ PetscErrorCode run_csph(MPI_Comm comm)
     const int d = csph::dimension(ph.geometry);
     double optional = 0.0; // doubles per particle of the arrays only the options beyond the paper allocate
     if (ph.av_switches()) optional += d * d + 1 + 1;  // velocity gradient (+ hoop rate), Balsara factor
-    if (ph.av_switches()) optional += 3 * csph::SphModel::kKeptPairsPerParticle; // the pair kernels kept for the force sweep
+    if (ph.av_switches()) optional += 3.5 * csph::SphModel::kKeptPairsPerParticle + 1; // the partners and kernels kept for the force sweep
     if (ph.artificial_stress > 0) optional += 4;      // R_rr, R_zz, R_rz, R_tt
     if (ph.damage) optional += 3;                     // D, its rate, 1 - D
     if (ph.adaptive_h) optional += 10;                // h, 1/h, 1/h^2, norm, cutoff, zeta, Omega, P/(Omega rho^2), Newton step, hr

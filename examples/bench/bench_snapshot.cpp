@@ -15,31 +15,9 @@
 // With a limiter the `gradient` column is the velocity-gradient pass (its
 // own sweep: search, kernel and moments), included in `rhs`, not in `sweep`.
 #include "bench_common.hpp"
+#include "snapshot_state.hpp"
 #include "sweep_probes.hpp"
 #include "domain/slabs.hpp"
-
-#include <hdf5.h>
-
-namespace {
-std::vector<double> read_doubles(hid_t group, const char *name)
-{
-  const hid_t d = H5Dopen2(group, name, H5P_DEFAULT);
-  if (d < 0) throw std::runtime_error(std::string("no dataset ") + name);
-  const hid_t space = H5Dget_space(d);
-  const hssize_t n = H5Sget_simple_extent_npoints(space);
-  std::vector<double> v(static_cast<size_t>(n));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(space);
-  H5Dclose(d);
-  return v;
-}
-herr_t last_name(hid_t, const char *name, const H5L_info_t *, void *out)
-{
-  std::string &s = *static_cast<std::string *>(out);
-  if (s.empty() || std::string(name) > s) s = name;
-  return 0;
-}
-} // namespace
 
 int main(int argc, char **argv)
 {
@@ -53,30 +31,17 @@ int main(int argc, char **argv)
   const int threads = int(args.num("--threads", 2));
   const std::string out = args.get("--out", "bench/snapshot.txt");
 
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) {
-    std::cerr << "cannot open " << path << "\n";
+  bench::SnapshotState snap;
+  try {
+    snap = bench::read_snapshot(path, args.get("--snapshot", ""));
+  } catch (const std::exception &e) {
+    std::cerr << e.what() << "\n";
     return 2;
   }
-  double h = 1.0;
-  {
-    const hid_t a = H5Aopen(file, "h", H5P_DEFAULT);
-    H5Aread(a, H5T_NATIVE_DOUBLE, &h);
-    H5Aclose(a);
-  }
-  const hid_t snaps = H5Gopen2(file, "snapshots", H5P_DEFAULT);
-  std::string name = args.get("--snapshot", "");
-  if (name.empty()) H5Literate(snaps, H5_INDEX_NAME, H5_ITER_INC, nullptr, last_name, &name);
-  const hid_t g = H5Gopen2(snaps, name.c_str(), H5P_DEFAULT);
-  const std::vector<double> r = read_doubles(g, "r"), z = read_doubles(g, "z"), vr = read_doubles(g, "v_r"),
-                            vz = read_doubles(g, "v_z"), rho = read_doubles(g, "rho"), e = read_doubles(g, "e"),
-                            mass = read_doubles(g, "mass");
-  H5Gclose(g);
-  H5Gclose(snaps);
-  H5Fclose(file);
-
-  const int n = static_cast<int>(r.size());
-  csph::StateLayout L = csph::StateLayout::make(csph::Geometry::rz, true, false);
+  const std::string &name = snap.name;
+  const double h = snap.h;
+  const int n = snap.n();
+  const csph::StateLayout L = snap.layout;
   csph::PhysicsOptions opt;
   opt.geometry = csph::Geometry::rz;
   opt.h = h;
@@ -90,20 +55,8 @@ int main(int argc, char **argv)
                                          : csph::PhysicsOptions::Limiter::none;
   csph::Material gas = bench::gas();
   gas.gas.gamma = args.num("--gamma", 5.0 / 3.0);
-  csph::ParticleConstants c;
-  c.mass = mass;
-  c.material.assign(n, 0);
-  for (int i = 0; i < n; ++i) c.id.push_back(i);
-  std::vector<double> u(size_t(L.nfields) * n), f(u.size());
-  for (int i = 0; i < n; ++i) {
-    double *ui = &u[size_t(L.nfields) * i];
-    ui[L.pos] = r[i];
-    ui[L.pos + 1] = z[i];
-    ui[L.vel] = vr[i];
-    ui[L.vel + 1] = vz[i];
-    ui[L.rho] = rho[i];
-    ui[L.e] = e[i];
-  }
+  const csph::ParticleConstants &c = snap.constants;
+  std::vector<double> u = snap.u, f(u.size());
   bench::Report rep(out);
   rep.line("# %s, snapshot %s: %d particles, h = %g, RZ gas, alpha %g beta %g g1 %g g2 %g limiter %s, best of %d",
            path.c_str(), name.c_str(), n, h, opt.alpha, opt.beta, opt.g1, opt.g2, limiter.c_str(), repeats);

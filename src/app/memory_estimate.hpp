@@ -13,8 +13,9 @@
 // an s-stage RK), `whole` what every rank holds of the whole state at set-up
 // and `halo` the slab's share grown by its halo and the distribution's
 // buffers. `optional` counts the per-particle doubles of the arrays only the
-// options beyond the paper allocate (velocity gradients, artificial stress,
-// damage, adaptive h: optional_doubles), with `ghosts` = 1.2 for the images
+// options beyond the paper allocate (velocity gradients and the partner
+// lists and kernels the velocity-gradient pass keeps for the force sweep,
+// SphModel::kKeptPairsPerParticle; artificial stress, damage, adaptive h), with `ghosts` = 1.2 for the images
 // and halo that hold them too; the compact kernel's table adds its 3.6 MB to
 // base. Not in the fit (estimated from the arrays' sizes).
 #pragma once

@@ -50,34 +50,43 @@ struct SweepScratch {
   std::vector<int> j;
   std::vector<double> q2, w, q1, b, xi, i0e, cand, u;
   int block = 0;
-  std::size_t cursor = 0;
+  std::size_t cursor = 0, list_cursor = 0;
 };
 
-// Values a body computed for the pairs of one sweep, kept for a later sweep
-// of the same plan and positions (which visits the same pairs, block by
-// block, in the same order): per block, the runs a body appended, read back
-// in the same order. The sweep sets SweepScratch::block and resets its
-// cursor at each block's start; what the runs hold is the body's business.
-// Each block keeps at most its budget of values (start()): from the first
-// run beyond it on, none of its later runs are kept, and the later sweep
-// finds them missing (find() = nullptr).
+// What one sweep found and computed, kept for a later sweep of the same
+// plan and positions (which visits the same pairs, block by block, in the
+// same order): per block, the partner lists the sweep found (PairSweep::run
+// with the cache: the later sweep reads them instead of searching) and the
+// runs of values a body appended (read back in the same order; what they
+// hold is the body's business). The sweep sets SweepScratch::block and resets
+// its cursors at each block's start. Each block keeps at most its budget
+// (start()): from the first list or run beyond it on, none of its later ones
+// are kept, and the later sweep finds them missing (nullptr) and searches or
+// evaluates them itself.
 struct PairCache {
   struct Block {
-    std::unique_ptr<double[]> data; // uninitialised beyond size
+    std::unique_ptr<double[]> data; // the values, uninitialised beyond size
     std::size_t size = 0, capacity = 0, budget = 0;
     bool full = false;
+    std::unique_ptr<int[]> lists; // per particle: n, then its n partners; uninitialised beyond list_size
+    std::size_t list_size = 0, list_capacity = 0, list_budget = 0;
+    bool lists_full = false;
   };
   std::vector<Block> blocks;
   bool replay = false;
-  // Empties it for recording a sweep whose block b keeps at most budget[b]
-  // values; keeps the memory.
-  void start(const std::vector<std::size_t> &budget)
+  // Empties it for recording a sweep whose block b, of particles
+  // [bounds[b], bounds[b + 1]), keeps the lists and values of at most
+  // pairs[b] pairs; keeps the memory.
+  void start(const std::vector<int> &bounds, const std::vector<std::size_t> &pairs)
   {
-    blocks.resize(budget.size());
-    for (std::size_t b = 0; b < budget.size(); ++b) {
-      blocks[b].size = 0;
-      blocks[b].full = false;
-      blocks[b].budget = budget[b];
+    blocks.resize(pairs.size());
+    for (std::size_t b = 0; b < pairs.size(); ++b) {
+      Block &k = blocks[b];
+      k.size = 0;
+      k.full = k.lists_full = false;
+      k.budget = 3 * pairs[b]; // the kernels' three values per pair
+      k.list_size = 0;
+      k.list_budget = pairs[b] + 2 * std::size_t(bounds[b + 1] - bounds[b]); // two lists per particle at most
     }
     replay = false;
   }
@@ -107,10 +116,37 @@ struct PairCache {
     const Block &k = blocks[b];
     return at + n <= k.size ? k.data.get() + at : nullptr;
   }
+  // Recording: the next partner list of block b, js[0..n) (while the budget lasts).
+  void append_list(int b, int n, const int *js)
+  {
+    Block &k = blocks[b];
+    const std::size_t need = k.list_size + 1 + std::size_t(n);
+    if (k.lists_full || need > k.list_budget) {
+      k.lists_full = true;
+      return;
+    }
+    if (need > k.list_capacity) {
+      const std::size_t cap = std::min(k.list_budget, std::max({2 * k.list_capacity, need, std::size_t(4096)}));
+      std::unique_ptr<int[]> d(new int[cap]);
+      std::copy(k.lists.get(), k.lists.get() + k.list_size, d.get());
+      k.lists = std::move(d);
+      k.list_capacity = cap;
+    }
+    int *at = k.lists.get() + k.list_size;
+    at[0] = n;
+    std::copy(js, js + n, at + 1);
+    k.list_size = need;
+  }
+  // Replaying: block b's list that started at `at` (its length, then its partners), or nullptr.
+  const int *find_list(int b, std::size_t at) const
+  {
+    const Block &k = blocks[b];
+    return at < k.list_size ? k.lists.get() + at : nullptr;
+  }
   std::size_t memory_bytes() const
   {
     std::size_t n = 0;
-    for (const Block &b : blocks) n += b.capacity * sizeof(double);
+    for (const Block &b : blocks) n += b.capacity * sizeof(double) + b.list_capacity * sizeof(int);
     return n;
   }
 };
@@ -131,9 +167,11 @@ public:
   double cost(int k0, int k1) const { return double(cost_[k1] - cost_[k0]); }
 
   // Sweeps the planned share with body: positions x[d][k] (d < Body::kDim),
-  // ghost flags, cutoff radius rc. Returns the number of pairs visited.
+  // ghost flags, cutoff radius rc. Returns the number of pairs visited. With
+  // a cache: recording, the partner lists found are kept in it; replaying,
+  // they are read from it (where kept) instead of searched.
   template <class Body> long run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost,
-                                 double rc);
+                                 double rc, PairCache *cache = nullptr);
   std::size_t memory_bytes() const;
 
 private:
@@ -145,6 +183,8 @@ private:
   };
   template <int Dim> static int forward_partners(const View<Dim> &w, int k, SweepScratch &s);
   template <int Dim> static int backward_partners(const View<Dim> &w, int k, int k0, SweepScratch &s);
+  template <int Dim> static void partner_distances(const View<Dim> &w, int k, bool forward, const int *js, int n,
+                                                   SweepScratch &s);
   long straddle_cost(const CellGrid &grid, int s) const;
   void split_balanced(const CellGrid &grid, int k0, int k1, int nb, std::vector<int> &begin) const;
 
@@ -241,8 +281,28 @@ template <int Dim> int PairSweep::backward_partners(const View<Dim> &w, int k, i
   return n;
 }
 
+// The squared distances of k's partners js[0..n) into s.q2, as
+// forward_partners (forward) or backward_partners compute them: the same bits.
+template <int Dim>
+void PairSweep::partner_distances(const View<Dim> &w, int k, bool forward, const int *js, int n, SweepScratch &s)
+{
+  const double *const *x = w.x;
+  double *q2s = s.q2.data();
+  for (int t = 0; t < n; ++t) {
+    const int j = js[t];
+    const double dx0 = forward ? x[0][k] - x[0][j] : x[0][j] - x[0][k];
+    double q2 = dx0 * dx0;
+    for (int d = 1; d < Dim; ++d) {
+      const double dx = forward ? x[d][k] - x[d][j] : x[d][j] - x[d][k];
+      q2 += dx * dx;
+    }
+    q2s[t] = q2;
+  }
+}
+
 template <class Body>
-long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost, double rc)
+long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost, double rc,
+                    PairCache *cache)
 {
   constexpr int S = Body::kStride;
   constexpr int Dim = Body::kDim;
@@ -260,20 +320,37 @@ long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, co
     }
     const int k0 = blocks_[blk], k1 = blocks_[blk + 1];
     s.block = blk;
-    s.cursor = 0;
+    s.cursor = s.list_cursor = 0;
+    // k's forward (or backward) partners: searched, or read from the cache.
+    auto partners = [&](int k, bool forward, const int *&js) -> int {
+      if (cache && cache->replay)
+        if (const int *list = cache->find_list(blk, s.list_cursor)) {
+          const int n = list[0];
+          s.list_cursor += 1 + std::size_t(n);
+          js = list + 1;
+          partner_distances<Dim>(w, k, forward, js, n, s);
+          return n;
+        }
+      const int n = forward ? forward_partners<Dim>(w, k, s) : backward_partners<Dim>(w, k, k0, s);
+      js = s.j.data();
+      if (cache && !cache->replay) cache->append_list(blk, n, js);
+      return n;
+    };
     double *acc = acc_.data();
     for (int k = k0; k < k1; ++k) body.init(k, acc + std::size_t(S) * k);
     if (k0 > 0) {
       // Pairs (f, k) with f in an earlier block: k's side, in order of f.
       for (int k = k0; k < k1; ++k) {
-        const int n = backward_partners<Dim>(w, k, k0, s);
-        if (n > 0) body.seconds(k, s.j.data(), s.q2.data(), n, s, acc + std::size_t(S) * k);
+        const int *fs;
+        const int n = partners(k, false, fs);
+        if (n > 0) body.seconds(k, fs, s.q2.data(), n, s, acc + std::size_t(S) * k);
       }
     }
     for (int k = k0; k < k1; ++k) {
-      const int n = forward_partners<Dim>(w, k, s);
-      const int split = static_cast<int>(std::lower_bound(s.j.data(), s.j.data() + n, k1) - s.j.data());
-      body.first(k, s.j.data(), s.q2.data(), n, split, s, acc);
+      const int *js;
+      const int n = partners(k, true, js);
+      const int split = static_cast<int>(std::lower_bound(js, js + n, k1) - js);
+      body.first(k, js, s.q2.data(), n, split, s, acc);
       body.finish(k, acc + std::size_t(S) * k);
       npairs += n;
     }

@@ -319,7 +319,7 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     t.heat = Heat ? pair::heat_conduction(Q.m, hq, de) : V{}; // eq. (40)
   }
   // Pair (i, j), i the first: the terms of i's side (ti) and of j's side (tj).
-  // (udot: the pair's switched <U.x>, used by the switched viscosity only.)
+  // (udot: the pair's switched <U.x>, used by the switched viscosity with a limiter only.)
   template <class V, bool SideI, bool SideJ>
   static inline __attribute__((always_inline)) void terms(const P<V> &I, const P<V> &J, V q2, V W, V q1,
                                                           const pair::Coefficients &K, Terms<V> &ti, Terms<V> &tj,
@@ -327,7 +327,9 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
   {
     const pair::PairGeometry<V, D> g = pair::pair_geometry<kRing, D>(I.x, J.x, I.v, J.v, q2, q1);
     pair::Viscosity<V> q;
-    if constexpr (Switched) q = pair::switched_viscosity(udot, g.dist2, I.f, J.f, I.c, J.c, I.rho, J.rho, K);
+    if constexpr (Switched) // (without a limiter only the Balsara factor: eq. 39's <U.x>)
+      q = pair::switched_viscosity(K.limiter != PhysicsOptions::Limiter::none ? udot : g.dot, g.dist2, I.f, J.f, I.c,
+                                   J.c, I.rho, J.rho, K);
     else q = pair::artificial_viscosity(g.dot, g.dist2, I.c, J.c, I.rho, J.rho, K);
     const V PU = pair::viscous_heating(q.Pi, g.Udd, K);
     const V sij = I.sig + J.sig + q.Pi;
@@ -397,7 +399,8 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     const double *__restrict Q = kn.q1;
     const pair::Coefficients K = k_;
     const double *__restrict U = s.u.data();
-    if constexpr (Switched) switched_dots<false>(k, fs, q2s, n, kn, s.u.data());
+    if constexpr (Switched)
+      if (K.limiter != PhysicsOptions::Limiter::none) switched_dots<false>(k, fs, q2s, n, kn, s.u.data());
     const P<double> J = load(k);
     double ak[kStride];
     for (int q = 0; q < kStride; ++q) ak[q] = a[q];
@@ -416,7 +419,8 @@ template <class Geo, bool Heat, bool Switched = false> struct GasBody : BodyBase
     const double *__restrict Q = kn.q1;
     const pair::Coefficients K = k_;
     const double *__restrict U = s.u.data();
-    if constexpr (Switched) switched_dots<true>(k, js, q2s, n, kn, s.u.data());
+    if constexpr (Switched)
+      if (K.limiter != PhysicsOptions::Limiter::none) switched_dots<true>(k, js, q2s, n, kn, s.u.data());
     const P<double> I1 = load(k);
     const P<v2d> I = splat(I1);
     double *ak = acc + std::size_t(kStride) * k;

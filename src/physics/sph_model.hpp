@@ -103,16 +103,16 @@ public:
   // with complete_field(Field::velocity_gradient, ...) after it).
   bool needs_velocity_gradient() const { return opt_.av_switches(); }
   void velocity_gradient();
-  // The pair kernels the velocity-gradient pass kept for the force sweep of
-  // the same evaluation (the same plan and positions, hence the same pairs
-  // in the same order): nullptr unless the last velocity_gradient() was
-  // after the last bin().
+  // The partner lists and pair kernels the velocity-gradient pass kept for
+  // the force sweep of the same evaluation (the same plan and positions,
+  // hence the same pairs in the same order): nullptr unless the last
+  // velocity_gradient() was after the last bin().
   PairCache *kept_kernels() { return pair_cache_.replay ? &pair_cache_ : nullptr; }
-  // It keeps W, q1 and b of up to this many pairs per particle on average
-  // (beyond, the force sweep evaluates them again): at most
-  // 3 * 8 * kKeptPairsPerParticle bytes per particle swept (the start-up
-  // memory estimate counts them). The spherical Noh reaches 143 pairs per
-  // particle at t = 60 (12 at t = 0).
+  // It keeps the partners and W, q1, b of up to this many pairs per particle
+  // on average (beyond, the force sweep searches and evaluates them again):
+  // at most (3 * 8 + 4) * kKeptPairsPerParticle + 8 bytes per particle swept
+  // (the start-up memory estimate counts them). The spherical Noh reaches
+  // 143 pairs per particle at t = 60 (12 at t = 0).
   static constexpr int kKeptPairsPerParticle = 128;
   std::size_t kept_kernels_bytes() const { return pair_cache_.memory_bytes(); }
   void forces(double *f);
@@ -203,10 +203,11 @@ public:
   const CellGrid &grid() const { return grid_; }
   const PairSweep &sweep_plan() const { return sweep_; }
   kernel::PairKernel pair_kernel() const;
-  template <class Body> long sweep(Body &body)
+  // With a cache: the sweep's partner lists recorded or replayed (PairSweep::run).
+  template <class Body> long sweep(Body &body, PairCache *cache = nullptr)
   {
     const double *x[3] = {P_.x[0].data(), P_.x[1].data(), P_.x[2].data()};
-    return sweep_.run(body, grid_, x, P_.ghost.data(), search_radius_);
+    return sweep_.run(body, grid_, x, P_.ghost.data(), search_radius_, cache);
   }
 
 private:

@@ -32,18 +32,18 @@ void SphModel::velocity_gradient()
     body.vol = P_.vol.data();
     body.ghost = P_.ghost.data();
     body.grad = P_.grad.data();
-    // The kernels kept for the force sweep (kept_kernels): 3 values for each
-    // of kKeptPairsPerParticle pairs per particle of the share, shared out
-    // among the blocks in proportion to their estimated work.
+    // The partners and kernels kept for the force sweep (kept_kernels): of
+    // kKeptPairsPerParticle pairs per particle of the share, shared out among
+    // the blocks in proportion to their estimated work.
     const std::vector<int> &bl = sweep_.blocks();
-    const double values = 3.0 * kKeptPairsPerParticle * (bl.back() - bl.front());
+    const double pairs = double(kKeptPairsPerParticle) * (bl.back() - bl.front());
     const double work = std::max(1.0, sweep_.cost(bl.front(), bl.back()));
     std::vector<std::size_t> budget(bl.size() - 1);
     for (std::size_t b = 0; b < budget.size(); ++b)
-      budget[b] = static_cast<std::size_t>(values * (sweep_.cost(bl[b], bl[b + 1]) / work));
-    pair_cache_.start(budget);
+      budget[b] = static_cast<std::size_t>(pairs * (sweep_.cost(bl[b], bl[b + 1]) / work));
+    pair_cache_.start(bl, budget);
     body.cache = &pair_cache_;
-    sweep(body);
+    sweep(body, &pair_cache_);
     pair_cache_.replay = true;
   });
   if (!has_domain_) gradient_to_ghosts(); // every particle is in the share
@@ -81,15 +81,15 @@ long switched_force_sweep(SphModel &model, const pair::Coefficients &co, const R
       auto run = [&](auto body) {
         body.bind(model.particles(), model.pair_kernel(), co, out, model.materials());
         body.cache = model.kept_kernels();
-        return model.sweep(body);
+        return model.sweep(body, body.cache);
       };
       if (opt.artificial_stress > 0.0) return run(SolidBody<decltype(heat)::value, true, true>{});
       return run(SolidBody<decltype(heat)::value, true>{});
     } else {
       GasBody<decltype(geo), decltype(heat)::value, true> body;
       body.bind(model.particles(), model.pair_kernel(), co, out);
-      body.cache = model.kept_kernels(); // the velocity-gradient pass's kernels of the same pairs
-      return model.sweep(body);
+      body.cache = model.kept_kernels(); // the velocity-gradient pass's partners and kernels
+      return model.sweep(body, body.cache);
     }
   });
 }

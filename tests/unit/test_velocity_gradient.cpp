@@ -11,9 +11,9 @@
 //     paper's does not;
 //   - the Balsara factor: ~1 in compression, ~0 in shear;
 //   - momentum and energy are conserved to round-off with every switch on;
-//   - the force sweep on the kernels the gradient pass kept (all of them, or
-//     as many as the budget allows) gives the same bits as one evaluating
-//     them itself, on 1 and 3 threads.
+//   - the force sweep on the partners and kernels the gradient pass kept (all
+//     of them, or as many as the budget allows) gives the same bits as one
+//     searching and evaluating them itself, on 1 and 3 threads.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -233,7 +233,7 @@ TEST_CASE("momentum and energy are conserved to round-off with the switches on",
   }
 }
 
-TEST_CASE("the kept pair kernels give the force sweep the bits of evaluating them again", "[switches][cache]")
+TEST_CASE("the kept partners and kernels give the force sweep the bits of finding them again", "[switches][cache]")
 {
   const int saved = omp_get_max_threads();
   // 1.5 per h: ~35 pairs per particle, every kernel kept; 4 per h: ~250, the
@@ -265,10 +265,10 @@ TEST_CASE("the kept pair kernels give the force sweep the bits of evaluating the
         REQUIRE(model.kept_kernels() != nullptr);
         if (threads > 1) CHECK(model.sweep_plan().blocks().size() > 3); // several blocks, each with its budget
         const double bytes = double(model.kept_kernels_bytes()), pairs = double(model.pair_count());
-        const double budget = 24.0 * SphModel::kKeptPairsPerParticle * model.particles().ntot;
+        const double budget = (28.0 * SphModel::kKeptPairsPerParticle + 8.0) * model.particles().ntot;
         CHECK(bytes <= budget);
-        if (pph < 2.0) CHECK(bytes >= 24.0 * pairs); // all kept
-        else CHECK(bytes < 24.0 * pairs);            // some
+        if (pph < 2.0) CHECK(bytes >= 28.0 * pairs); // all kept
+        else CHECK(bytes < 28.0 * pairs);            // some
         model.bin(u.data()); // the same state binned again: nothing kept, the gradients are the last pass's
         CHECK(model.kept_kernels() == nullptr);
         model.equation_of_state();
