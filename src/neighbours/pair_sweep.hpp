@@ -34,8 +34,12 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
+#include <initializer_list>
 #include <memory>
 #include <vector>
+
+#include <emmintrin.h>
 
 #include <omp.h>
 
@@ -64,90 +68,113 @@ struct SweepScratch {
 // are kept, and the later sweep finds them missing (nullptr) and searches or
 // evaluates them itself.
 struct PairCache {
-  struct Block {
-    std::unique_ptr<double[]> data; // the values, uninitialised beyond size
+  // A block's kept values or lists: grown within its budget; from the first
+  // run beyond the budget on, nothing more is kept.
+  template <class T> struct Kept {
+    std::unique_ptr<T[]> data; // uninitialised beyond size
     std::size_t size = 0, capacity = 0, budget = 0;
     bool full = false;
-    std::unique_ptr<int[]> lists; // per particle: n, then its n partners; uninitialised beyond list_size
-    std::size_t list_size = 0, list_capacity = 0, list_budget = 0;
-    bool lists_full = false;
+    void reset(std::size_t b)
+    {
+      size = 0;
+      full = false;
+      budget = b;
+    }
+    // Room for n more (where they go), or nullptr.
+    T *grow(std::size_t n)
+    {
+      if (full || size + n > budget) {
+        full = true;
+        return nullptr;
+      }
+      if (size + n > capacity) {
+        const std::size_t cap = std::min(budget, std::max({2 * capacity, size + n, std::size_t(4096)}));
+        std::unique_ptr<T[]> d(new T[cap]);
+        std::copy(data.get(), data.get() + size, d.get());
+        data = std::move(d);
+        capacity = cap;
+      }
+      T *at = data.get() + size;
+      size += n;
+      return at;
+    }
+  };
+  struct Block {
+    Kept<double> values; // the body's runs
+    Kept<int> lists;     // per particle: n, then its n partners
   };
   std::vector<Block> blocks;
   bool replay = false;
   // Empties it for recording a sweep whose block b, of particles
-  // [bounds[b], bounds[b + 1]), keeps the lists and values of at most
-  // pairs[b] pairs; keeps the memory.
+  // [bounds[b], bounds[b + 1]), keeps the lists and three values each of at
+  // most pairs[b] pairs; keeps the memory.
   void start(const std::vector<int> &bounds, const std::vector<std::size_t> &pairs)
   {
     blocks.resize(pairs.size());
     for (std::size_t b = 0; b < pairs.size(); ++b) {
-      Block &k = blocks[b];
-      k.size = 0;
-      k.full = k.lists_full = false;
-      k.budget = 3 * pairs[b]; // the kernels' three values per pair
-      k.list_size = 0;
-      k.list_budget = pairs[b] + 2 * std::size_t(bounds[b + 1] - bounds[b]); // two lists per particle at most
+      blocks[b].values.reset(3 * pairs[b]);
+      blocks[b].lists.reset(pairs[b] + 2 * std::size_t(bounds[b + 1] - bounds[b])); // two lists per particle at most
     }
     replay = false;
   }
-  // Recording: room for the n values of the next run of block b (where they
-  // go), or nullptr when the block's budget is spent (from then on).
-  double *append(int b, std::size_t n)
+  // Recording: the runs src[0..m) of n values each as block b's next run
+  // (false, and none kept, once the budget is spent).
+  bool append(int b, std::initializer_list<const double *> src, std::size_t n)
   {
-    Block &k = blocks[b];
-    if (k.full || k.size + n > k.budget) {
-      k.full = true;
-      return nullptr;
+    double *at = blocks[b].values.grow(src.size() * n);
+    if (!at) return false;
+    for (const double *v : src) {
+      stream(at, v, n);
+      at += n;
     }
-    if (k.size + n > k.capacity) {
-      const std::size_t cap = std::min(k.budget, std::max({2 * k.capacity, k.size + n, std::size_t(4096)}));
-      std::unique_ptr<double[]> d(new double[cap]);
-      std::copy(k.data.get(), k.data.get() + k.size, d.get());
-      k.data = std::move(d);
-      k.capacity = cap;
-    }
-    double *at = k.data.get() + k.size;
-    k.size += n;
-    return at;
+    return true;
   }
   // Replaying: the n values of block b's run that started at `at`, or nullptr if it was not kept.
   const double *find(int b, std::size_t at, std::size_t n) const
   {
-    const Block &k = blocks[b];
+    const Kept<double> &k = blocks[b].values;
     return at + n <= k.size ? k.data.get() + at : nullptr;
   }
   // Recording: the next partner list of block b, js[0..n) (while the budget lasts).
   void append_list(int b, int n, const int *js)
   {
-    Block &k = blocks[b];
-    const std::size_t need = k.list_size + 1 + std::size_t(n);
-    if (k.lists_full || need > k.list_budget) {
-      k.lists_full = true;
-      return;
+    if (int *at = blocks[b].lists.grow(1 + std::size_t(n))) {
+      stream(at, &n, 1);
+      stream(at + 1, js, n);
     }
-    if (need > k.list_capacity) {
-      const std::size_t cap = std::min(k.list_budget, std::max({2 * k.list_capacity, need, std::size_t(4096)}));
-      std::unique_ptr<int[]> d(new int[cap]);
-      std::copy(k.lists.get(), k.lists.get() + k.list_size, d.get());
-      k.lists = std::move(d);
-      k.list_capacity = cap;
-    }
-    int *at = k.lists.get() + k.list_size;
-    at[0] = n;
-    std::copy(js, js + n, at + 1);
-    k.list_size = need;
   }
   // Replaying: block b's list that started at `at` (its length, then its partners), or nullptr.
   const int *find_list(int b, std::size_t at) const
   {
-    const Block &k = blocks[b];
-    return at < k.list_size ? k.lists.get() + at : nullptr;
+    const Kept<int> &k = blocks[b].lists;
+    return at < k.size ? k.data.get() + at : nullptr;
   }
+  // After a block's recording: its streamed stores ordered before what follows
+  // (the other threads read them after the sweep's barrier).
+  static void flush() { _mm_sfence(); }
   std::size_t memory_bytes() const
   {
     std::size_t n = 0;
-    for (const Block &b : blocks) n += b.capacity * sizeof(double) + b.list_capacity * sizeof(int);
+    for (const Block &b : blocks) n += b.values.capacity * sizeof(double) + b.lists.capacity * sizeof(int);
     return n;
+  }
+
+private:
+  // Non-temporal stores (SSE2): what is kept is read once, by the next sweep,
+  // after about as much other data has passed through the caches; storing it
+  // past them saves reading each line before writing it (2.7 ns of the
+  // gradient pass's 28 per pair at the spherical Noh's h = 0.7, t = 60).
+  static void stream(double *dst, const double *src, std::size_t n)
+  {
+    for (std::size_t t = 0; t < n; ++t) {
+      long long v;
+      std::memcpy(&v, src + t, sizeof v);
+      _mm_stream_si64(reinterpret_cast<long long *>(dst + t), v);
+    }
+  }
+  static void stream(int *dst, const int *src, std::size_t n)
+  {
+    for (std::size_t t = 0; t < n; ++t) _mm_stream_si32(dst + t, src[t]);
   }
 };
 
@@ -354,6 +381,7 @@ long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, co
       body.finish(k, acc + std::size_t(S) * k);
       npairs += n;
     }
+    if (cache && !cache->replay) cache->flush();
   }
   return npairs;
 }

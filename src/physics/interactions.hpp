@@ -56,7 +56,7 @@ template <class Geo> struct BodyBase {
   // (the velocity-gradient pass records them, the force sweep replays them).
   PairCache *cache = nullptr;
   // The kernels W, q1, b of k's partners js[0..n): evaluated into the
-  // scratch buffers (with a recording cache into the cache, while its
+  // scratch buffers (and with a recording cache kept in it, while its
   // budget lasts), or read back from a replaying cache (the same bits;
   // evaluated where the recording stopped).
   struct Kernels {
@@ -65,18 +65,14 @@ template <class Geo> struct BodyBase {
   inline Kernels kernels(int k, const int *js, const double *q2s, int n, SweepScratch &s) const
   {
     double *w = s.w.data(), *q1 = s.q1.data(), *b = s.b.data();
+    const std::size_t at = s.cursor, len = 3 * std::size_t(n);
     if (cache) {
-      const std::size_t at = s.cursor, len = 3 * std::size_t(n);
       s.cursor += len;
-      if (cache->replay) {
+      if (cache->replay)
         if (const double *c = cache->find(s.block, at, len)) return {c, c + n, c + 2 * n};
-      } else if (double *c = cache->append(s.block, len)) { // recording: evaluated into the cache
-        w = c;
-        q1 = c + n;
-        b = c + 2 * n;
-      }
     }
     kern.template batch<kRing>(n, q2s, k, x[0], js, w, q1, b, s.xi.data(), s.i0e.data());
+    if (cache && !cache->replay) cache->append(s.block, {w, q1, b}, std::size_t(n)); // recording (while the budget lasts)
     return {w, q1, b};
   }
 };
