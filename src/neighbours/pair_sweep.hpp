@@ -34,7 +34,12 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
+#include <initializer_list>
+#include <memory>
 #include <vector>
+
+#include <emmintrin.h>
 
 #include <omp.h>
 
@@ -42,10 +47,135 @@
 
 namespace csph {
 
-// Per-thread buffers of the sweep: one particle's partners and their kernels.
+// Per-thread buffers of the sweep: one particle's partners and their kernels,
+// a value per partner for the body's own use (u); the block being swept and
+// a position in it (for a PairCache).
 struct SweepScratch {
   std::vector<int> j;
-  std::vector<double> q2, w, q1, b, xi, i0e, cand;
+  std::vector<double> q2, w, q1, b, xi, i0e, cand, u;
+  int block = 0;
+  std::size_t cursor = 0, list_cursor = 0;
+};
+
+// What one sweep found and computed, kept for a later sweep of the same
+// plan and positions (which visits the same pairs, block by block, in the
+// same order): per block, the partner lists the sweep found (PairSweep::run
+// with the cache: the later sweep reads them instead of searching) and the
+// runs of values a body appended (read back in the same order; what they
+// hold is the body's business). The sweep sets SweepScratch::block and resets
+// its cursors at each block's start. Each block keeps at most its budget
+// (start()): from the first list or run beyond it on, none of its later ones
+// are kept, and the later sweep finds them missing (nullptr) and searches or
+// evaluates them itself.
+struct PairCache {
+  // A block's kept values or lists: grown within its budget; from the first
+  // run beyond the budget on, nothing more is kept.
+  template <class T> struct Kept {
+    std::unique_ptr<T[]> data; // uninitialised beyond size
+    std::size_t size = 0, capacity = 0, budget = 0;
+    bool full = false;
+    void reset(std::size_t b)
+    {
+      size = 0;
+      full = false;
+      budget = b;
+    }
+    // Room for n more (where they go), or nullptr.
+    T *grow(std::size_t n)
+    {
+      if (full || size + n > budget) {
+        full = true;
+        return nullptr;
+      }
+      if (size + n > capacity) {
+        const std::size_t cap = std::min(budget, std::max({2 * capacity, size + n, std::size_t(4096)}));
+        std::unique_ptr<T[]> d(new T[cap]);
+        std::copy(data.get(), data.get() + size, d.get());
+        data = std::move(d);
+        capacity = cap;
+      }
+      T *at = data.get() + size;
+      size += n;
+      return at;
+    }
+  };
+  struct Block {
+    Kept<double> values; // the body's runs
+    Kept<int> lists;     // per particle: n, then its n partners
+  };
+  std::vector<Block> blocks;
+  bool replay = false;
+  // Empties it for recording a sweep whose block b, of particles
+  // [bounds[b], bounds[b + 1]), keeps the lists and three values each of at
+  // most pairs[b] pairs; keeps the memory.
+  void start(const std::vector<int> &bounds, const std::vector<std::size_t> &pairs)
+  {
+    blocks.resize(pairs.size());
+    for (std::size_t b = 0; b < pairs.size(); ++b) {
+      blocks[b].values.reset(3 * pairs[b]);
+      blocks[b].lists.reset(pairs[b] + 2 * std::size_t(bounds[b + 1] - bounds[b])); // two lists per particle at most
+    }
+    replay = false;
+  }
+  // Recording: the runs src[0..m) of n values each as block b's next run
+  // (false, and none kept, once the budget is spent).
+  bool append(int b, std::initializer_list<const double *> src, std::size_t n)
+  {
+    double *at = blocks[b].values.grow(src.size() * n);
+    if (!at) return false;
+    for (const double *v : src) {
+      stream(at, v, n);
+      at += n;
+    }
+    return true;
+  }
+  // Replaying: the n values of block b's run that started at `at`, or nullptr if it was not kept.
+  const double *find(int b, std::size_t at, std::size_t n) const
+  {
+    const Kept<double> &k = blocks[b].values;
+    return at + n <= k.size ? k.data.get() + at : nullptr;
+  }
+  // Recording: the next partner list of block b, js[0..n) (while the budget lasts).
+  void append_list(int b, int n, const int *js)
+  {
+    if (int *at = blocks[b].lists.grow(1 + std::size_t(n))) {
+      stream(at, &n, 1);
+      stream(at + 1, js, n);
+    }
+  }
+  // Replaying: block b's list that started at `at` (its length, then its partners), or nullptr.
+  const int *find_list(int b, std::size_t at) const
+  {
+    const Kept<int> &k = blocks[b].lists;
+    return at < k.size ? k.data.get() + at : nullptr;
+  }
+  // After a block's recording: its streamed stores ordered before what follows
+  // (the other threads read them after the sweep's barrier).
+  static void flush() { _mm_sfence(); }
+  std::size_t memory_bytes() const
+  {
+    std::size_t n = 0;
+    for (const Block &b : blocks) n += b.values.capacity * sizeof(double) + b.lists.capacity * sizeof(int);
+    return n;
+  }
+
+private:
+  // Non-temporal stores (SSE2): what is kept is read once, by the next sweep,
+  // after about as much other data has passed through the caches; storing it
+  // past them saves reading each line before writing it (2.7 ns of the
+  // gradient pass's 28 per pair at the spherical Noh's h = 0.7, t = 60).
+  static void stream(double *dst, const double *src, std::size_t n)
+  {
+    for (std::size_t t = 0; t < n; ++t) {
+      long long v;
+      std::memcpy(&v, src + t, sizeof v);
+      _mm_stream_si64(reinterpret_cast<long long *>(dst + t), v);
+    }
+  }
+  static void stream(int *dst, const int *src, std::size_t n)
+  {
+    for (std::size_t t = 0; t < n; ++t) _mm_stream_si32(dst + t, src[t]);
+  }
 };
 
 class PairSweep {
@@ -59,13 +189,16 @@ public:
   const std::vector<int> &blocks() const { return blocks_; }
   int begin() const { return blocks_.front(); }
   int end() const { return blocks_.back(); }
-  // The estimated work of sorted particle k (candidates + a constant).
+  // The estimated work of sorted particle k (candidates + a constant), and of k0 <= k < k1.
   double cost(int k) const { return double(cost_[k + 1] - cost_[k]); }
+  double cost(int k0, int k1) const { return double(cost_[k1] - cost_[k0]); }
 
   // Sweeps the planned share with body: positions x[d][k] (d < Body::kDim),
-  // ghost flags, cutoff radius rc. Returns the number of pairs visited.
+  // ghost flags, cutoff radius rc. Returns the number of pairs visited. With
+  // a cache: recording, the partner lists found are kept in it; replaying,
+  // they are read from it (where kept) instead of searched.
   template <class Body> long run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost,
-                                 double rc);
+                                 double rc, PairCache *cache = nullptr);
   std::size_t memory_bytes() const;
 
 private:
@@ -77,6 +210,8 @@ private:
   };
   template <int Dim> static int forward_partners(const View<Dim> &w, int k, SweepScratch &s);
   template <int Dim> static int backward_partners(const View<Dim> &w, int k, int k0, SweepScratch &s);
+  template <int Dim> static void partner_distances(const View<Dim> &w, int k, bool forward, const int *js, int n,
+                                                   SweepScratch &s);
   long straddle_cost(const CellGrid &grid, int s) const;
   void split_balanced(const CellGrid &grid, int k0, int k1, int nb, std::vector<int> &begin) const;
 
@@ -173,8 +308,28 @@ template <int Dim> int PairSweep::backward_partners(const View<Dim> &w, int k, i
   return n;
 }
 
+// The squared distances of k's partners js[0..n) into s.q2, as
+// forward_partners (forward) or backward_partners compute them: the same bits.
+template <int Dim>
+void PairSweep::partner_distances(const View<Dim> &w, int k, bool forward, const int *js, int n, SweepScratch &s)
+{
+  const double *const *x = w.x;
+  double *q2s = s.q2.data();
+  for (int t = 0; t < n; ++t) {
+    const int j = js[t];
+    const double dx0 = forward ? x[0][k] - x[0][j] : x[0][j] - x[0][k];
+    double q2 = dx0 * dx0;
+    for (int d = 1; d < Dim; ++d) {
+      const double dx = forward ? x[d][k] - x[d][j] : x[d][j] - x[d][k];
+      q2 += dx * dx;
+    }
+    q2s[t] = q2;
+  }
+}
+
 template <class Body>
-long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost, double rc)
+long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, const signed char *ghost, double rc,
+                    PairCache *cache)
 {
   constexpr int S = Body::kStride;
   constexpr int Dim = Body::kDim;
@@ -187,26 +342,46 @@ long PairSweep::run(Body &body, const CellGrid &grid, const double *const *x, co
   for (int blk = 0; blk < nb; ++blk) {
     SweepScratch &s = scratch_[omp_get_thread_num()];
     if (static_cast<int>(s.j.size()) < max_candidates_ + 1) {
-      for (auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand}) a->resize(max_candidates_ + 1);
+      for (auto *a : {&s.q2, &s.w, &s.q1, &s.b, &s.xi, &s.i0e, &s.cand, &s.u}) a->resize(max_candidates_ + 1);
       s.j.resize(max_candidates_ + 1);
     }
     const int k0 = blocks_[blk], k1 = blocks_[blk + 1];
+    s.block = blk;
+    s.cursor = s.list_cursor = 0;
+    // k's forward (or backward) partners: searched, or read from the cache.
+    auto partners = [&](int k, bool forward, const int *&js) -> int {
+      if (cache && cache->replay)
+        if (const int *list = cache->find_list(blk, s.list_cursor)) {
+          const int n = list[0];
+          s.list_cursor += 1 + std::size_t(n);
+          js = list + 1;
+          partner_distances<Dim>(w, k, forward, js, n, s);
+          return n;
+        }
+      const int n = forward ? forward_partners<Dim>(w, k, s) : backward_partners<Dim>(w, k, k0, s);
+      js = s.j.data();
+      if (cache && !cache->replay) cache->append_list(blk, n, js);
+      return n;
+    };
     double *acc = acc_.data();
     for (int k = k0; k < k1; ++k) body.init(k, acc + std::size_t(S) * k);
     if (k0 > 0) {
       // Pairs (f, k) with f in an earlier block: k's side, in order of f.
       for (int k = k0; k < k1; ++k) {
-        const int n = backward_partners<Dim>(w, k, k0, s);
-        if (n > 0) body.seconds(k, s.j.data(), s.q2.data(), n, s, acc + std::size_t(S) * k);
+        const int *fs;
+        const int n = partners(k, false, fs);
+        if (n > 0) body.seconds(k, fs, s.q2.data(), n, s, acc + std::size_t(S) * k);
       }
     }
     for (int k = k0; k < k1; ++k) {
-      const int n = forward_partners<Dim>(w, k, s);
-      const int split = static_cast<int>(std::lower_bound(s.j.data(), s.j.data() + n, k1) - s.j.data());
-      body.first(k, s.j.data(), s.q2.data(), n, split, s, acc);
+      const int *js;
+      const int n = partners(k, true, js);
+      const int split = static_cast<int>(std::lower_bound(js, js + n, k1) - js);
+      body.first(k, js, s.q2.data(), n, split, s, acc);
       body.finish(k, acc + std::size_t(S) * k);
       npairs += n;
     }
+    if (cache && !cache->replay) cache->flush();
   }
   return npairs;
 }
