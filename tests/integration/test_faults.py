@@ -311,14 +311,15 @@ if not shutil.which("prlimit"):
     skip(name, "no prlimit (util-linux)")
 else:
     # The case scaled down 4x: the rod at -csph_h 0.016 (445,000 tori,
-    # about 0.8 GB) under a 1 GB address-space limit.
+    # about 0.8 GB with the paper's scheme, 2.7 GB estimated with the default's
+    # kept pairs) under a 1 GB address-space limit.
     rod = ["-options_file", csph_run.options("rod-w-steel"), "-csph_h", 0.016, "-csph_output", path("rod.h5")]
     limit = ["prlimit", "--as=1000000000"]
     t = time.time()
     p = run(name + ": refused at start-up", rod, prefix=limit)
     C.check(p.returncode == 5 and time.time() - t < 30, "%s: refused with exit status 5 (got %d) in %.1f s"
             % (name, p.returncode, time.time() - t))
-    one_error_line(name, p.stderr, r"not enough memory: the run needs about \d+ MB per rank \(estimated\), "
+    one_error_line(name, p.stderr, r"not enough memory: the run needs about [\d.]+ [MG]B per rank \(estimated\), "
                                    r"the address-space limit \(ulimit -v\) .* allows \d+ MB")
     C.check(not os.path.exists(path("rod.h5")), "%s: refused before writing anything" % name)
     p = run(name + ": -csph_memory_check no", rod + ["-csph_memory_check", "no", "-ts_max_steps", 1],
