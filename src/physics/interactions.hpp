@@ -200,13 +200,33 @@ template <class Geo, bool Heat, bool Switched = false, bool Evolved = false> str
   template <class V> struct Terms {
     V acc[D], dsum, visc, heat, negmu;
   };
-  inline P<double> load(int i) const
+  // The positions and velocities of particle i (of i and j in two lanes; of
+  // a in both lanes) into q.x, q.v: what P and PG share.
+  template <class Q> inline void load_xv(Q &q, int i) const
   {
-    P<double> q;
     for (int d = 0; d < D; ++d) {
       q.x[d] = B::x[d][i];
       q.v[d] = B::v[d][i];
     }
+  }
+  template <class Q> inline void load_xv2(Q &q, int i, int j) const
+  {
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{B::x[d][i], B::x[d][j]};
+      q.v[d] = v2d{B::v[d][i], B::v[d][j]};
+    }
+  }
+  template <class Q, class A> static inline void splat_xv(Q &q, const A &a)
+  {
+    for (int d = 0; d < D; ++d) {
+      q.x[d] = v2d{a.x[d], a.x[d]};
+      q.v[d] = v2d{a.v[d], a.v[d]};
+    }
+  }
+  inline P<double> load(int i) const
+  {
+    P<double> q;
+    load_xv(q, i);
     q.m = B::m[i];
     q.c = c[i];
     q.rho = rho[i];
@@ -219,10 +239,7 @@ template <class Geo, bool Heat, bool Switched = false, bool Evolved = false> str
   inline P<v2d> load2(int i, int j) const
   {
     P<v2d> q;
-    for (int d = 0; d < D; ++d) {
-      q.x[d] = v2d{B::x[d][i], B::x[d][j]};
-      q.v[d] = v2d{B::v[d][i], B::v[d][j]};
-    }
+    load_xv2(q, i, j);
     q.m = v2d{B::m[i], B::m[j]};
     q.c = v2d{c[i], c[j]};
     q.rho = v2d{rho[i], rho[j]};
@@ -235,10 +252,7 @@ template <class Geo, bool Heat, bool Switched = false, bool Evolved = false> str
   static inline P<v2d> splat(const P<double> &a)
   {
     P<v2d> q;
-    for (int d = 0; d < D; ++d) {
-      q.x[d] = v2d{a.x[d], a.x[d]};
-      q.v[d] = v2d{a.v[d], a.v[d]};
-    }
+    splat_xv(q, a);
     q.m = v2d{a.m, a.m};
     q.c = v2d{a.c, a.c};
     q.rho = v2d{a.rho, a.rho};
@@ -251,30 +265,21 @@ template <class Geo, bool Heat, bool Switched = false, bool Evolved = false> str
   inline PG<double> load_g(int i) const
   {
     PG<double> q;
-    for (int d = 0; d < D; ++d) {
-      q.x[d] = B::x[d][i];
-      q.v[d] = B::v[d][i];
-    }
+    load_xv(q, i);
     for (int u = 0; u < kGrad; ++u) q.g[u] = B::grad[std::size_t(kGrad) * i + u];
     return q;
   }
   inline PG<v2d> load_g2(int i, int j) const
   {
     PG<v2d> q;
-    for (int d = 0; d < D; ++d) {
-      q.x[d] = v2d{B::x[d][i], B::x[d][j]};
-      q.v[d] = v2d{B::v[d][i], B::v[d][j]};
-    }
+    load_xv2(q, i, j);
     for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{B::grad[std::size_t(kGrad) * i + u], B::grad[std::size_t(kGrad) * j + u]};
     return q;
   }
   static inline PG<v2d> splat_g(const PG<double> &a)
   {
     PG<v2d> q;
-    for (int d = 0; d < D; ++d) {
-      q.x[d] = v2d{a.x[d], a.x[d]};
-      q.v[d] = v2d{a.v[d], a.v[d]};
-    }
+    splat_xv(q, a);
     for (int u = 0; u < kGrad; ++u) q.g[u] = v2d{a.g[u], a.g[u]};
     return q;
   }

@@ -203,9 +203,11 @@ public:
   const CellGrid &grid() const { return grid_; }
   const PairSweep &sweep_plan() const { return sweep_; }
   kernel::PairKernel pair_kernel() const;
-  // With a cache: the sweep's partner lists recorded or replayed (PairSweep::run).
+  // With a cache: the sweep's partner lists and the body's kernels recorded
+  // or replayed (PairSweep::run, BodyBase::kernels).
   template <class Body> long sweep(Body &body, PairCache *cache = nullptr)
   {
+    body.cache = cache;
     const double *x[3] = {P_.x[0].data(), P_.x[1].data(), P_.x[2].data()};
     return sweep_.run(body, grid_, x, P_.ghost.data(), search_radius_, cache);
   }

@@ -42,7 +42,6 @@ void SphModel::velocity_gradient()
     for (std::size_t b = 0; b < budget.size(); ++b)
       budget[b] = static_cast<std::size_t>(pairs * (sweep_.cost(bl[b], bl[b + 1]) / work));
     pair_cache_.start(bl, budget);
-    body.cache = &pair_cache_;
     sweep(body, &pair_cache_);
     pair_cache_.replay = true;
   });
@@ -82,16 +81,14 @@ long switched_force_sweep(SphModel &model, const pair::Coefficients &co, const R
       if constexpr (decltype(strength)::value) {
         auto run = [&](auto body) {
           body.bind(model.particles(), model.pair_kernel(), co, out, model.materials());
-          body.cache = model.kept_kernels(); // the velocity-gradient pass's partners and kernels
-          return model.sweep(body, body.cache);
+          return model.sweep(body, model.kept_kernels()); // the velocity-gradient pass's partners and kernels
         };
         if (opt.artificial_stress > 0.0) return run(SolidBody<H, true, true, E>{});
         return run(SolidBody<H, true, false, E>{});
       } else {
         GasBody<decltype(geo), H, true, E> body;
         body.bind(model.particles(), model.pair_kernel(), co, out);
-        body.cache = model.kept_kernels(); // the velocity-gradient pass's partners and kernels
-        return model.sweep(body, body.cache);
+        return model.sweep(body, model.kept_kernels()); // the velocity-gradient pass's partners and kernels
       }
     });
   });
