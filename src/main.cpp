@@ -14,6 +14,7 @@ static const char help[] =
 
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <new>
 #include <sstream>
@@ -290,6 +291,20 @@ PetscErrorCode run_csph(MPI_Comm comm)
   PetscFunctionReturn(0);
 }
 
+// PETSc's own allocations: an error that starts in its allocator is out of
+// memory, whatever code it carries (PETSc 3.18's PetscMallocAlign returns
+// errno's ERANGE, 34, not PETSC_ERR_MEM, when posix_memalign fails).
+bool petsc_allocation_failed = false;
+PetscErrorCode return_error_handler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n,
+                                    PetscErrorType p, const char *mess, void *ctx)
+{
+  if (p == PETSC_ERROR_INITIAL && (n == PETSC_ERR_MEM || (fun && (std::strncmp(fun, "PetscMalloc", 11) == 0 ||
+                                                                  std::strncmp(fun, "PetscTrMalloc", 13) == 0 ||
+                                                                  std::strncmp(fun, "PetscRealloc", 12) == 0))))
+    petsc_allocation_failed = true;
+  return PetscReturnErrorHandler(comm, line, fun, file, n, p, mess, ctx);
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -301,13 +316,13 @@ int main(int argc, char **argv)
   PetscBool traceback = PETSC_FALSE, hdf5_errors = PETSC_FALSE;
   PetscOptionsGetBool(NULL, NULL, "-csph_traceback", &traceback, NULL);
   PetscOptionsGetBool(NULL, NULL, "-csph_hdf5_errors", &hdf5_errors, NULL);
-  if (!traceback) PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+  if (!traceback) PetscPushErrorHandler(return_error_handler, NULL);
   if (!traceback && !hdf5_errors)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); // HDF5's own error stacks: our message says it in one line
   int status = 0;
   try {
     ierr = run_csph(PETSC_COMM_WORLD);
-    if (ierr == PETSC_ERR_MEM) {
+    if (ierr == PETSC_ERR_MEM || petsc_allocation_failed) {
       status = report_out_of_memory();
     } else if (ierr) {
       const char *text = nullptr;

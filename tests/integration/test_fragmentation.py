@@ -31,10 +31,12 @@ import fragment_metrics  # noqa: E402
 C = csph_run.Checks("fragmentation")
 V_AL = 7.646  # km/s, impedance match (test_impact_reduced.py)
 res = {}
-# Both on the paper's scheme (-csph_scheme paper1993). With csph's default (limited) viscosity the
+# Both on the paper's scheme (its option set). With csph's default (limited) viscosity the
 # same options leave 29% of the debris closer than 0.5 dp (2026-12-20): less dissipation, more clumping.
-for name, extra in [("paper", ["-csph_scheme", "paper1993"]),
-                    ("fragment", ["-csph_scheme", "paper1993", "-csph_artificial_stress", 0.3, "-csph_damage"])]:
+# The scene's own damage is reset by the scheme file (options/scheme-paper1993.opts).
+PAPER = ["-options_file", csph_run.options("scheme-paper1993")]
+for name, extra in [("paper", PAPER),
+                    ("fragment", PAPER + ["-csph_artificial_stress", 0.3, "-csph_damage"])]:
     out = os.path.join(csph_run.WORK, "fragmentation_%s.h5" % name)
     mon = os.path.join(csph_run.WORK, "fragmentation_%s.conservation" % name)
     _, stdout, _, wall = csph_run.run(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064,
