@@ -478,16 +478,14 @@ template <class Geo, bool Heat, bool Switched = false, bool Evolved = false> str
 
 // A solid (RZ with deviatoric stress): sums a[0..2) acceleration, a[2..6)
 // D_rr, D_zz, D_tt, D_rz (weight m_j), a[6..11) E_rr, E_zz, E_tt, E_rz, spin
-// (weight m_j / rho_j), a[11] viscous heating, a[12] heat flux, a[13] max |mu|,
-// Art: a[16..20) the same D brackets weighted f_ij^n m_j (the artificial stress's work).
-// Switched, Evolved: as for GasBody. Art: Monaghan's artificial stress in the momentum (pair_terms.hpp)
-// and its work in the energy (pair::artificial_stress_work).
+// (weight m_j / rho_j), a[11] viscous heating, a[12] heat flux, a[13] max |mu|.
+// Switched, Evolved: as for GasBody. Art: Monaghan's artificial stress in the momentum (pair_terms.hpp).
 template <bool Heat, bool Switched = false, bool Art = false, bool Evolved = false>
 struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
   using B = BodyBase<GeometryPolicy<Geometry::rz>>;
-  static constexpr int kStride = Art ? 20 : 16;
+  static constexpr int kStride = 16;
   static constexpr int kDrr = 2, kDzz = 3, kDtt = 4, kDrz = 5, kErr = 6, kEzz = 7, kEtt = 8, kErz = 9, kOm = 10,
-                       kVisc = 11, kHeat = 12, kMu = 13, kFrr = 16, kFzz = 17, kFtt = 18, kFrz = 19;
+                       kVisc = 11, kHeat = 12, kMu = 13;
   const double *c = nullptr, *rho = nullptr, *e = nullptr, *vol = nullptr;
   const double *srr = nullptr, *szz = nullptr, *srz = nullptr, *stt = nullptr; // sigma / rho^2
   const double *s_rr = nullptr, *s_zz = nullptr, *s_rz = nullptr;             // deviator
@@ -576,13 +574,6 @@ struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
     a[kVisc] -= mW * PU;
     a[kMu] = std::max(a[kMu], -mu);
     if constexpr (Heat) a[kHeat] -= pair::heat_conduction(Q.m, hq, de); // eq. (40)
-    if constexpr (Art) { // the brackets the artificial stress R_A f^n works against
-      const double fW = fn * mW;
-      a[kFrr] += fW * Bk.rr;
-      a[kFzz] += fW * B_zz;
-      a[kFtt] += fW * Bk.tt;
-      a[kFrz] += fW * Bk.rz;
-    }
     if (force) {
       if constexpr (Art) pair::solid_momentum(A.s, Q.s, A.R, Q.R, fn, mW, dA, dQ, dz, b, R1, Pi, K, a[0], a[1]);
       else pair::solid_momentum(A.s, Q.s, mW, dA, dQ, dz, b, R1, Pi, K, a[0], a[1]); // eqs. (24)-(25)
@@ -677,9 +668,6 @@ struct SolidBody : BodyBase<GeometryPolicy<Geometry::rz>> {
       fi[L.alpha] = physics::alpha_rate(alpha[k], (D_rr + D_zz + D_tt) / rho[k], c[k], k_.h, k_.alpha_model);
     const pair::Stress s{x[0][k], srr[k], szz[k], srz[k], stt[k]};
     fi[L.e] = pair::solid_energy_rate(s, D_rr, D_zz, D_tt, D_rz, a[kVisc], a[kHeat]); // eq. (32)
-    if constexpr (Art)
-      fi[L.e] += pair::artificial_stress_work({Rrr[k], Rzz[k], Rrz[k], Rtt[k]}, two_h2 * a[kFrr], two_h2 * a[kFzz],
-                                              two_h2 * a[kFtt], one_h2 * a[kFrz]);
     const Material &mt = (*materials)[mat[k]];
     if (mt.has_strength()) { // eqs. (33)-(36) and the Jaumann rate
       const physics::StrainRate eps{two_h2 * a[kErr], two_h2 * a[kEzz], two_h2 * a[kEtt], one_h2 * a[kErz]};

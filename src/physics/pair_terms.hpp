@@ -356,15 +356,6 @@ inline void solid_momentum(const Stress &A, const Stress &Q, const ArtificialStr
   const Stress Q2{Q.r, Q.srr + fn * RQ.rr, Q.szz + fn * RQ.zz, Q.srz + fn * RQ.rz, Q.stt + fn * RQ.tt};
   solid_momentum(A2, Q2, mW, dA, dQ, dz, b, R1, Pi, K, ar, az); // eqs. (24)-(25) with s + f^n R
 }
-// Its work: s_A + f^n R_A is what the pair's momentum sees, so the energy of
-// eq. (32) gets -R_A : D^f_A, with D^f the velocity-gradient brackets of
-// eq. (32) summed with the weight f_ij^n m_j W (no self term: f_ii^n = 0
-// there). Total energy then balances to round-off, as without R.
-inline double artificial_stress_work(const ArtificialStress &R, double Df_rr, double Df_zz, double Df_tt,
-                                     double Df_rz)
-{
-  return -(R.rr * Df_rr + R.zz * Df_zz + R.tt * Df_tt + 2.0 * R.rz * Df_rz);
-}
 
 // The velocity-gradient brackets of side A (eqs. 32-36), partner Q with
 // radius rQ and radial velocity vrQ; B_zz = (U_A^z - U_Q^z) dz is the pair's.
