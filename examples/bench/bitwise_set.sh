@@ -10,15 +10,16 @@ BIN=$1; OUT=$2; mkdir -p "$OUT"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 declare -A S
 PAPER="-csph_scheme paper1993"
+NODMG="-csph_damage false" # after an impact scene: its damage off, as in the paper's option set
 S[noh1d]="$PAPER -options_file options/noh-cylindrical-1d.opts -csph_h 1"
 S[noh1d_sum_heat]="$PAPER -options_file options/noh-cylindrical-1d.opts -csph_h 1 -csph_density summation -csph_g1 0.1 -csph_g2 0.5 -ts_max_time 30"
 S[nohrz]="$PAPER -options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 20"
 S[nohrz_sum_heat]="$PAPER -options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 10 -csph_density summation -csph_g1 0.1 -csph_g2 0.5"
 S[nohrz_exact]="$PAPER -options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 5 -csph_bessel exact -ts_type rk -ts_rk_type 5dp"
 S[cylper]="$PAPER -options_file options/noh-cylindrical-rz-periodic.opts -ts_max_time 3"
-S[impact]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1"
-S[impact_heat]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.08 -ts_max_time 0.5 -csph_g1 0.1 -csph_g2 0.3"
-S[rod]="$PAPER -options_file options/rod-w-steel.opts -csph_h 0.25 -ts_max_time 3"
+S[impact]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1 $NODMG"
+S[impact_heat]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.08 -ts_max_time 0.5 -csph_g1 0.1 -csph_g2 0.3 $NODMG"
+S[rod]="$PAPER -options_file options/rod-w-steel.opts -csph_h 0.25 -ts_max_time 3 $NODMG"
 S[planar]="$PAPER -options_file options/noh-cylindrical-1d.opts -csph_h 4 -csph_geometry planar2d -csph_body0_center 0,0 -ts_max_time 20"
 S[cart3d]="$PAPER -options_file options/noh-spherical-rz.opts -csph_h 8 -csph_geometry cart3d -csph_body0_center 0,0,0 -ts_max_time 10"
 S[elastic]="$PAPER -options_file options/elastic-wave-al.opts"
@@ -32,7 +33,7 @@ S[planar_lim]="-options_file options/noh-cylindrical-1d.opts $LIM -csph_h 4 -csp
 S[cart3d_lim]="-options_file options/noh-spherical-rz.opts $LIM -csph_h 8 -csph_geometry cart3d -csph_body0_center 0,0,0 -ts_max_time 10"
 S[nohrz_mm]="-options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 20 -csph_av_alpha_mode morris-monaghan"
 S[impact_lim]="-options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1"
-S[impact_bals]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1 -csph_av_balsara 1"
+S[impact_bals]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1 -csph_av_balsara 1 $NODMG"
 names=${NAMES:-"${!S[@]}"}
 for name in $names; do
   for cfg in t1 t2 r2; do
