@@ -135,9 +135,12 @@ def run_probe(C, xmfs, render, png, cwd):
     t0 = time.time()
     # A display that drops pvpython's connection ("bad X server connection", seen
     # now and then on a loaded machine) is the X server's failure, not csph's or
-    # ParaView's reading: a fresh server, at most three times; every check below
-    # still holds the probe's one successful run.
-    for attempt in range(3):
+    # ParaView's reading: a fresh server, at most five times (three were not
+    # enough once, on 2 cores shared by the suite and two benchmark ranks), a
+    # second apart; every check below still holds the probe's one successful run.
+    for attempt in range(5):
+        if attempt:
+            time.sleep(1.0)
         with virtual_display() as display:
             p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=cwd,
                                env=dict(os.environ, DISPLAY=display))
