@@ -32,7 +32,7 @@ S[cylper_lim]="-options_file options/noh-cylindrical-rz-periodic.opts $LIM -ts_m
 S[planar_lim]="-options_file options/noh-cylindrical-1d.opts $LIM -csph_h 4 -csph_geometry planar2d -csph_body0_center 0,0 -ts_max_time 20"
 S[cart3d_lim]="-options_file options/noh-spherical-rz.opts $LIM -csph_h 8 -csph_geometry cart3d -csph_body0_center 0,0,0 -ts_max_time 10"
 S[nohrz_mm]="-options_file options/noh-spherical-rz.opts -csph_h 2.8 -ts_max_time 20 -csph_av_alpha_mode morris-monaghan"
-S[impact_lim]="-options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1"
+S[impact_lim]="-options_file options/impact-cu-al.opts -csph_scheme limited -csph_h 0.064 -ts_max_time 1" # the scene has the paper viscosity
 S[impact_bals]="$PAPER -options_file options/impact-cu-al.opts -csph_h 0.064 -ts_max_time 1 -csph_av_balsara 1 $NODMG"
 names=${NAMES:-"${!S[@]}"}
 for name in $names; do

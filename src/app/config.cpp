@@ -285,6 +285,7 @@ PetscErrorCode read_fragmentation(MPI_Comm comm, PhysicsOptions *ph, Fragmentati
   PetscCall(bool_option(PetscOptionsObject, "-csph_damage", "Tensile damage D (grows while the largest principal stress reaches the material's spall strength; removes tension and deviator)", &fr->damage));
   PetscCall(real_option(PetscOptionsObject, "-csph_damage_cg", "Crack speed over the longitudinal sound speed (damage)", &ph->damage_cg));
   PetscCall(real_option(PetscOptionsObject, "-csph_damage_ns", "Smoothing lengths a crack crosses to fail a particle (damage)", &ph->damage_ns));
+  PetscCall(real_option(PetscOptionsObject, "-csph_damage_length", "The distance a crack crosses to fail a particle (cm; damage; 0: -csph_damage_ns times h, so the failure time follows h; > 0: the same at every h)", &ph->damage_length));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -312,6 +313,7 @@ void validate_fragmentation(PhysicsOptions &ph, const Fragmentation &fr, const s
   require(fr.spacing >= 0 && std::isfinite(fr.spacing), "-csph_artificial_stress_spacing", "finite and >= 0 (cm)", fr.spacing);
   require(ph.damage_cg > 0 && ph.damage_cg <= 1, "-csph_damage_cg", "in (0, 1]", ph.damage_cg);
   require(ph.damage_ns > 0 && std::isfinite(ph.damage_ns), "-csph_damage_ns", "finite and > 0", ph.damage_ns);
+  require(ph.damage_length >= 0 && std::isfinite(ph.damage_length), "-csph_damage_length", "finite and >= 0 (cm; 0: -csph_damage_ns times h)", ph.damage_length);
   if ((ph.artificial_stress > 0 || fr.damage) && !strength)
     throw UserError(std::string(fr.damage ? "-csph_damage" : "-csph_artificial_stress") + ": needs a material with strength (rz)");
   ph.damage = fr.damage;

@@ -18,7 +18,8 @@ double damage_rate(double sigma1, double spall_strength, double c_long, double h
                    const DamageModel &m)
 {
   if (!(spall_strength > 0.0) || !(sigma1 >= spall_strength) || !(delta < 1.0)) return 0.0;
-  return m.cg_fraction * c_long / (m.ns * h); // d D^(1/3) / dt = c_g / (n_s h)
+  const double L = m.length > 0.0 ? m.length : m.ns * h; // the distance a crack crosses
+  return m.cg_fraction * c_long / L;                       // d D^(1/3) / dt = c_g / L
 }
 
 double damage_of(double delta)

@@ -5,12 +5,16 @@
 // of the Grady-Kipp / Benz & Asphaug (1995, Icarus 107) family, without the
 // Weibull flaw distribution. The state carries delta = D^(1/3) (the crack
 // radius over the particle's size), which grows at the crack speed
-//   d delta / dt = c_g / (n_s h),   c_g = cg_fraction * c_l,
+//   d delta / dt = c_g / L,   c_g = cg_fraction * c_l,   L = n_s h (or a fixed length),
 // while the largest principal stress (tension positive) of the undamaged
 // stress sigma = -P I + S is at least the material's spall strength
 // sigma_s = -spall_pressure (> 0), and delta < 1; otherwise 0. c_l is the
-// longitudinal sound speed sqrt(c^2 + 4 mu / (3 rho)) (Benz & Asphaug:
-// c_g = 0.4 c_l), n_s h the distance a crack crosses to fail a particle.
+// material's longitudinal sound speed at rest sqrt(c0^2 + 4 G0 / (3 rho0))
+// (Benz & Asphaug: c_g = 0.4 c_l, a material constant; not the particle's
+// current c, which the spall cap lowers to a time-step floor and which the
+// viscosity's -csph_av_sound option changes), L the distance a crack crosses to fail a particle: n_s h by
+// default, so the failure time L / c_g shrinks with h; a fixed length (cm,
+// -csph_damage_length) makes it a material time, the same at every h.
 // A material without a spall strength (spall_pressure = 0) never fails.
 // The stress the particle carries is
 //   S -> (1 - D) S,   P -> (1 - D) P where P < 0 (compression is kept),
@@ -31,6 +35,7 @@ namespace csph::physics {
 struct DamageModel {
   double cg_fraction = 0.4; // crack speed over the longitudinal sound speed
   double ns = 1.0;          // smoothing lengths a crack crosses
+  double length = 0.0;      // cm: the distance a crack crosses, if > 0 (then ns is not used)
 };
 
 // The largest principal stress (Mbar, tension positive) of sigma = -p I + S
@@ -38,8 +43,9 @@ struct DamageModel {
 // (theta is a principal direction by axisymmetry).
 double max_principal_stress(double p, const Deviator &S);
 
-// d delta / dt (1/us), delta = D^(1/3): c_g / (n_s h) while sigma1 >=
-// spall_strength > 0 and delta < 1, else 0.
+// d delta / dt (1/us), delta = D^(1/3): c_g / L (L = m.length if > 0, else
+// n_s h) while sigma1 >= spall_strength > 0 and delta < 1, else 0. c_long:
+// the material's longitudinal sound speed at rest (Material::longitudinal_speed_at_rest).
 double damage_rate(double sigma1, double spall_strength, double c_long, double h, double delta,
                    const DamageModel &m);
 

@@ -1,6 +1,8 @@
 // A material: an equation of state and, for solids, elastic-plastic strength.
 // Units: cm, g, us; pressure, moduli and yield stress in Mbar.
 #pragma once
+
+#include <cmath>
 #include <string>
 
 #include "physics/eos.hpp"
@@ -21,6 +23,14 @@ struct Material {
   physics::FlowStress flow;    // the yield model: epp (Table I: yield, shear_modulus), Johnson-Cook, Steinberg-Guinan
 
   bool has_strength() const { return shear_modulus > 0.0; }
+  // The longitudinal sound speed of the material at rest, sqrt(c0^2 + 4 G0 / (3 rho0))
+  // (cm/us; Mie-Grueneisen solids, else 0): the scale of damage's crack speed
+  // (physics/damage.hpp), a material constant as in Benz & Asphaug (1995).
+  double longitudinal_speed_at_rest() const
+  {
+    if (eos != EosKind::mie_gruneisen) return 0.0;
+    return std::sqrt(mg.c0 * mg.c0 + 4.0 * shear_modulus / (3.0 * mg.rho0));
+  }
   double reference_density() const { return eos == EosKind::mie_gruneisen ? mg.rho0 : 0.0; }
   // The shear modulus at pressure p, density rho, energy e: G(P, T) of
   // Steinberg-Guinan, else the constant shear_modulus.

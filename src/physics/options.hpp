@@ -60,6 +60,7 @@ struct PhysicsOptions {
   bool damage = false;               // tensile damage D (state field damage_cbrt = D^(1/3))
   double damage_cg = 0.4;            // crack speed / longitudinal sound speed
   double damage_ns = 1.0;            // smoothing lengths a crack crosses to fail a particle
+  double damage_length = 0.0;        // cm: a fixed distance a crack crosses (0: damage_ns * h)
   // Adaptive smoothing length (-csph_h_mode adaptive; physics/adaptive_h.hpp,
   // docs/derivations.md "Adaptive smoothing length"): h_i follows the summation
   // density, h_i = h_factor (m_i / (c r_i^a rho_i))^(1/nd), within [h_min, h_max].

@@ -239,7 +239,7 @@ void SphModel::equation_of_state()
   Particles &P = P_;
   if (art)
     for (auto *a : {&P.as_rr, &P.as_zz, &P.as_rz, &P.as_tt}) a->resize(ntot);
-  const physics::DamageModel dm{opt_.damage_cg, opt_.damage_ns};
+  const physics::DamageModel dm{opt_.damage_cg, opt_.damage_ns, opt_.damage_length};
 #pragma omp parallel for schedule(static) if (ntot > kParallelThresholdLinear)
   for (int i = 0; i < ntot; ++i) {
     const Material &mat = materials_[P.mat[i]];
@@ -259,7 +259,8 @@ void SphModel::equation_of_state()
       physics::Deviator S{P.s_rr[i], P.s_zz[i], P.s_rz[i]};
       if (damage) { // the rate from the undamaged stress, then the stress carried (physics/damage.hpp)
         const double sigma1 = physics::max_principal_stress(p, S);
-        P.dmg_rate[i] = physics::damage_rate(sigma1, -mat.spall_pressure, P.c[i], opt_.h, P.dmg[i], dm);
+        P.dmg_rate[i] = physics::damage_rate(sigma1, -mat.spall_pressure, mat.longitudinal_speed_at_rest(), opt_.h,
+                                             P.dmg[i], dm);
         const double D = physics::damage_of(P.dmg[i]);
         P.dmg_keep[i] = physics::density_rate_kept(D, p);
         const physics::DamagedStress ds = physics::damaged_stress(p, S, D);

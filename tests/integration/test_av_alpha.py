@@ -107,8 +107,8 @@ for name, args, threads in [
         ("rz", ["-options_file", csph_run.options("noh-spherical-rz"), "-csph_scheme", "paper1993", "-csph_h", 1.4,
                 "-ts_max_time", 3, "-csph_snapshot_dt", 1.5, "-csph_av_limiter", "minmod", "-csph_av_balsara"], True),
         # csph's default scheme (limited: the van Leer limiter, bulk sound speed) on a solid
-        ("impact", ["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064, "-ts_max_time", 1,
-                    "-csph_snapshot_dt", 0.5], False)]:
+        ("impact", ["-options_file", csph_run.options("impact-cu-al"), "-csph_scheme", "limited", "-csph_h", 0.064,
+                    "-ts_max_time", 1, "-csph_snapshot_dt", 0.5], False)]:
     one = path(name + "_1.h5")
     csph_run.run(args + MM + ["-csph_output", one, "-csph_threads", 1])
     code, _, err, _ = csph_run.run(args + MM + ["-csph_output", path(name + "_r2.h5"), "-csph_threads", 1], ranks=2,

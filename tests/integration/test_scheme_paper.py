@@ -74,9 +74,12 @@ for name, args in CASES.items():
     same, n, diff = csph_run.same_snapshots(with_scheme, paper)
     C.check(same and n > 0, "%s: with the scheme file bitwise -csph_scheme paper1993's run (%d datasets%s)"
             % (name, n, "" if same else "; differ: " + diff))
+    # The scheme the run used is in its file: csph's default (limited), or the scene's own choice
+    # (the Cu-Al scene selects the paper's viscosity with damage, options/impact-cu-al.opts).
+    expected = "paper1993" if name.startswith("impact-cu-al") else "limited"
     with h5py.File(default, "r") as f:
-        C.check("-csph_scheme limited" in f.attrs["options"].decode() if isinstance(f.attrs["options"], bytes)
-                else "-csph_scheme limited" in str(f.attrs["options"]), "%s: the default run's file says -csph_scheme limited" % name)
+        opts = f.attrs["options"].decode() if isinstance(f.attrs["options"], bytes) else str(f.attrs["options"])
+        C.check("-csph_scheme " + expected in opts, "%s: the default run's file says -csph_scheme %s" % (name, expected))
 
 # The comparison can fail: one scheme option changed after the file moves the answer off the reference.
 moved = os.path.join(csph_run.WORK, "scheme_paper_moved.h5")

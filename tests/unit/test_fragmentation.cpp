@@ -133,6 +133,9 @@ TEST_CASE("damage grows only in tension, at c_g / (n_s h), and scales the stress
   CHECK(physics::damage_rate(0.0099, 0.01, 0.5, 0.1, 0.3, m) == 0.0);
   CHECK(physics::damage_rate(0.02, 0.01, 0.5, 0.1, 1.0, m) == 0.0);
   CHECK(physics::damage_rate(0.02, 0.0, 0.5, 0.1, 0.0, m) == 0.0); // no spall strength: never fails
+  // A fixed length L (-csph_damage_length): c_g / L at every h, n_s unused.
+  const physics::DamageModel fixed{0.4, 3.0, 0.05};
+  for (const double h : {0.025, 0.1, 0.4}) CHECK(physics::damage_rate(0.02, 0.01, 0.5, h, 0.0, fixed) == Approx(0.4 * 0.5 / 0.05));
   // Compression (every principal stress <= 0) never grows damage, whatever the deviator.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -183,6 +186,39 @@ DamageRun damage_block(double squeeze)
   return r;
 }
 } // namespace
+
+// The model's damage rate is 0.4 c_l / h with c_l the material's longitudinal
+// sound speed at rest sqrt(c0^2 + 4 G0 / (3 rho0)), whatever the viscosity's
+// sound speed (-csph_av_sound bulk, the default scheme's, or longitudinal) and
+// although the spall cap lowers the particle's own c to a time-step floor (a
+// rate from the capped bulk c, 0.039 cm/us, was 12x too slow in copper; from
+// the capped longitudinal c, 0.265 cm/us, 1.8x).
+TEST_CASE("damage rate in a block in tension: 0.4 c_l / h, c_l the material's longitudinal speed at rest, whatever the viscosity's sound speed", "[fragmentation]")
+{
+  for (const bool bulk : {false, true}) {
+    DamageRun r = damage_block(0.95);
+    r.b.opt.av_bulk_sound = bulk;
+    const StateLayout &L = r.b.layout;
+    const int n = r.b.init.constants.size(), nf = L.nfields;
+    for (int i = 0; i < n; ++i) r.u[size_t(nf) * i + L.e] = 0.0; // cold: the 5 % stretch is tension
+    SphModel model(r.b.opt, L, r.b.materials, r.b.init.constants);
+    std::vector<double> f(r.u.size());
+    model.rhs(r.u.data(), f.data());
+    const Material &cu = r.b.materials[0];
+    int checked = 0;
+    for (int i = 0; i < n; ++i) {
+      const double *ui = &r.u[size_t(nf) * i];
+      const physics::EosState st = cu.pressure(ui[L.rho], ui[L.e]);
+      const double s1 = physics::max_principal_stress(st.p, {ui[L.s_rr], ui[L.s_zz], ui[L.s_rz]});
+      if (!(s1 >= 0.012)) continue;
+      const double c_l = std::sqrt(0.39 * 0.39 + 4.0 * 0.46 / (3.0 * 8.93)); // Table I copper: c0, G0, rho0
+      INFO("bulk sound " << bulk << ", particle " << i);
+      REQUIRE(f[size_t(nf) * i + L.dmg] == Approx(0.4 * c_l / r.b.opt.h).epsilon(1e-12));
+      ++checked;
+    }
+    CHECK(checked == n); // 5 % stretched: every particle at the spall strength
+  }
+}
 
 TEST_CASE("damage in a block: only where the largest principal stress reaches the spall strength, monotone, <= 1; the pressure carried", "[fragmentation]")
 {
