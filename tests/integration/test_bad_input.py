@@ -300,6 +300,8 @@ case("material_jc_gas", RZ + ["-csph_body0_material", "noh_gas", "-csph_material
      ["-csph_material_noh_gas_strength", "solid"])
 case("material_jc_key_typo", RZ + COPPER + ["-csph_material_copper_jc_AA", 1], ["-csph_material_copper_jc_AA", "material key"])
 case("av_sound_unknown", RZ + ["-csph_av_sound", "shear"], ["-csph_av_sound", "shear"])
+case("damage_length_negative", RZ + COPPER + ["-csph_damage", "-csph_damage_length", -0.01], ["-csph_damage_length", ">= 0"])
+case("damage_length_nan", RZ + COPPER + ["-csph_damage", "-csph_damage_length", "nan"], ["-csph_damage_length", "finite"])
 MMA = ["-csph_av_alpha_mode", "morris-monaghan"]
 case("av_alpha_mode_unknown", RZ + ["-csph_av_alpha_mode", "cullen-dehnen"], ["-csph_av_alpha_mode", "morris-monaghan"])
 case("av_alpha_min_negative", RZ + MMA + ["-csph_av_alpha_min", -0.1], ["-csph_av_alpha_min", ">= 0"])

@@ -195,9 +195,11 @@ DamageRun damage_block(double squeeze)
 // the capped longitudinal c, 0.265 cm/us, 1.8x).
 TEST_CASE("damage rate in a block in tension: 0.4 c_l / h, c_l the material's longitudinal speed at rest, whatever the viscosity's sound speed", "[fragmentation]")
 {
-  for (const bool bulk : {false, true}) {
+  for (const bool bulk : {false, true})
+  for (const double length : {0.0, 0.05}) { // 0: n_s h (h = 1 here); 0.05 cm: -csph_damage_length
     DamageRun r = damage_block(0.95);
     r.b.opt.av_bulk_sound = bulk;
+    r.b.opt.damage_length = length;
     const StateLayout &L = r.b.layout;
     const int n = r.b.init.constants.size(), nf = L.nfields;
     for (int i = 0; i < n; ++i) r.u[size_t(nf) * i + L.e] = 0.0; // cold: the 5 % stretch is tension
@@ -212,8 +214,8 @@ TEST_CASE("damage rate in a block in tension: 0.4 c_l / h, c_l the material's lo
       const double s1 = physics::max_principal_stress(st.p, {ui[L.s_rr], ui[L.s_zz], ui[L.s_rz]});
       if (!(s1 >= 0.012)) continue;
       const double c_l = std::sqrt(0.39 * 0.39 + 4.0 * 0.46 / (3.0 * 8.93)); // Table I copper: c0, G0, rho0
-      INFO("bulk sound " << bulk << ", particle " << i);
-      REQUIRE(f[size_t(nf) * i + L.dmg] == Approx(0.4 * c_l / r.b.opt.h).epsilon(1e-12));
+      INFO("bulk sound " << bulk << ", length " << length << ", particle " << i);
+      REQUIRE(f[size_t(nf) * i + L.dmg] == Approx(0.4 * c_l / (length > 0 ? length : r.b.opt.h)).epsilon(1e-12));
       ++checked;
     }
     CHECK(checked == n); // 5 % stretched: every particle at the spall strength
