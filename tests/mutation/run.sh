@@ -8,7 +8,7 @@
 # so that rebuilds are incremental), rebuilds csph and the unit tests, runs
 # the unit tests and then -- unless a unit test already failed, or with
 # --full -- the integration tests, and reports for each bug which tests
-# caught it, or that it SURVIVED. Not part of CI (a run of the 20 patches
+# caught it, or that it SURVIVED. Not part of CI (a run of the 21 patches
 # takes ~15 minutes on 2 cores with the unit tests catching most; --full
 # runs the whole suite for every patch). Exit status 1 when a bug survives.
 #
