@@ -12,9 +12,10 @@
 // material's longitudinal sound speed at rest sqrt(c0^2 + 4 G0 / (3 rho0))
 // (Benz & Asphaug: c_g = 0.4 c_l, a material constant; not the particle's
 // current c, which the spall cap lowers to a time-step floor and which the
-// viscosity's -csph_av_sound option changes), L the distance a crack crosses to fail a particle: n_s h by
-// default, so the failure time L / c_g shrinks with h; a fixed length (cm,
-// -csph_damage_length) makes it a material time, the same at every h.
+// viscosity's -csph_av_sound option changes). L is the distance a crack
+// crosses to fail a particle: n_s h by default, so the failure time L / c_g
+// shrinks with h; a fixed length (cm, -csph_damage_length) makes it a
+// material time, the same at every h.
 // A material without a spall strength (spall_pressure = 0) never fails.
 // The stress the particle carries is
 //   S -> (1 - D) S,   P -> (1 - D) P where P < 0 (compression is kept),
