@@ -31,24 +31,26 @@ def totals(path):
     return a, b, energy(a), energy(b)
 
 
-# 20 km/s impact
-out = os.path.join(csph_run.WORK, "extreme_20kms.h5")
-code, stdout, stderr, wall = csph_run.run(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064,
-                                           "-csph_body0_velocity", "0,-2.0", "-ts_max_time", 2.0,
-                                           "-csph_output", out], check=False)
-# It must finish: a detector stopping it (exit 3) is a failure too, since
-# the run is stable at this resolution (it ran to t = 2 in every measurement).
-# Energy: measured 6.6e-5 of the total (2026-12-16; the time integration's
-# error); bound 7e-4, 10x (it was 1%).
-ok = code == 0
-if ok:
-    a, b, e0, e1 = totals(out)
-    finite = all(np.all(np.isfinite(b[k])) for k in b if isinstance(b[k], np.ndarray))
-    ok = finite and b["time"] == 2.0 and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 7e-4 * e0
-    what = "ran to t = %g: finite, mass exact, energy change %.2e (%.1f s)" % (b["time"], (e1 - e0) / e0, wall)
-else:
-    what = "did not finish (exit %d): %s" % (code, stderr.strip().splitlines()[-1] if stderr.strip() else "")
-C.check(ok, "20 km/s impact " + what)
+# 20 km/s impact: the scene's options (the paper's viscosity with damage) and csph's default
+# scheme (the limited viscosity, no heat flux with strength; README, "The default scheme").
+for tag, extra in [("", []), ("_limited", ["-csph_scheme", "limited"])]:
+    out = os.path.join(csph_run.WORK, "extreme_20kms%s.h5" % tag)
+    code, stdout, stderr, wall = csph_run.run(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064,
+                                               "-csph_body0_velocity", "0,-2.0", "-ts_max_time", 2.0,
+                                               "-csph_output", out] + extra, check=False)
+    # It must finish: a detector stopping it (exit 3) is a failure too, since
+    # the run is stable at this resolution (it ran to t = 2 in every measurement).
+    # Energy: measured 6.6e-5 of the total (2026-12-16; the time integration's
+    # error); bound 7e-4, 10x (it was 1%).
+    ok = code == 0
+    if ok:
+        a, b, e0, e1 = totals(out)
+        finite = all(np.all(np.isfinite(b[k])) for k in b if isinstance(b[k], np.ndarray))
+        ok = finite and b["time"] == 2.0 and a["mass"].sum() == b["mass"].sum() and abs(e1 - e0) < 7e-4 * e0
+        what = "ran to t = %g: finite, mass exact, energy change %.2e (%.1f s)" % (b["time"], (e1 - e0) / e0, wall)
+    else:
+        what = "did not finish (exit %d): %s" % (code, stderr.strip().splitlines()[-1] if stderr.strip() else "")
+    C.check(ok, "20 km/s impact%s %s" % (" (-csph_scheme limited)" if tag else "", what))
 
 # a handful of particles, in the default scheme and in the paper's. Energy: the paper's scheme
 # changes it by 2.4e-4 over rz_h40's 20 steps; the default's (limited) viscosity is smaller, so
