@@ -5,8 +5,8 @@ Usage::
 
     free_surface_metrics.py RUN.h5 [--rmax R] [--out JSON]
 
-RUN.h5 is a flyer-plate scene (options/impact-cu-al.opts with both bodies made
-wide, e.g. ``-csph_body0_hi 1.5,0.345 -csph_body1_hi 1.5,0``, so that the edge
+RUN.h5 is a flyer-plate run made wide (options/impact-cu-al.opts, then
+options/impact-cu-al-wide.opts: both bodies 15 mm wide, so that the edge
 rarefactions reach the axis long after the shock has crossed the plate; see
 examples/bench/free_surface.sh). Near the axis (r < R, default 0.3 cm) the
 flow is one-dimensional until then, and the plate's rear (free) face must
@@ -35,21 +35,16 @@ import csph_h5  # noqa: E402
 import impact_estimates  # noqa: E402
 
 
-def rows(run, rmax):
-    """(ids of the rear row, ids of the second row) of the target body at t = 0."""
-    s0 = run.snapshot(0)
-    opts, _ = impact_estimates.scene_setup(run.path)
-    _, target = impact_estimates.projectile_and_target(opts)
+def rows(s0, rmax):
+    """(ids of the rear row, ids of the second row) of the target (the body at
+    rest) within r < rmax at t = 0: its two lowest lattice rows."""
     z, r = s0["z"], s0["r"]
-    # the target is the body at rest at t = 0
-    still = np.abs(s0["v_z"]) < 1e-12
-    zs = np.unique(np.round(z[still & (r < rmax)], 9))
+    still = (np.abs(s0["v_z"]) < 1e-12) & (r < rmax)
+    zs = np.unique(np.round(z[still], 9))
     if len(zs) < 2:
-        raise SystemExit(f"{run.path}: fewer than two target rows with r < {rmax} cm")
-    first, second = zs[0], zs[1]
-    ids = s0["id"]
-    pick = lambda zr: ids[still & (r < rmax) & (np.abs(z - zr) < 1e-7)]
-    return pick(first), pick(second), target["material"]
+        raise SystemExit(f"fewer than two target rows with r < {rmax} cm")
+    pick = lambda zr: s0["id"][still & (np.abs(z - zr) < 1e-7)]
+    return pick(zs[0]), pick(zs[1])
 
 
 def main():
@@ -59,8 +54,9 @@ def main():
     ap.add_argument("--out", help="write the figures as JSON here")
     a = ap.parse_args()
     run = csph_h5.open_run(a.run)
-    rear, second, target = rows(run, a.rmax)
+    rear, second = rows(run.snapshot(0), a.rmax)
     opts, mats = impact_estimates.scene_setup(a.run)
+    target = impact_estimates.projectile_and_target(opts)[1]["material"]
     est = impact_estimates.cloud_estimate(opts, mats)
     u_fs = est["u_fs_isentrope_km_s"]
     series = []

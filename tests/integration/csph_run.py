@@ -208,6 +208,21 @@ def run_tool(args, timeout=120):
                           text=True, timeout=timeout, env=env)
 
 
+def free_surface(args, name, env=None):
+    """The one-dimensional version of a Cu-Al run: csph with `args` (the scene's
+    options file and any others) and then options/impact-cu-al-wide.opts, into
+    WORK/NAME.h5; returns python/free_surface_metrics.py's figures (a dict:
+    u_fs_km_s, rear_row and second_row with peak_km_s, peak_over_u_fs, ...)."""
+    import json
+    out, js = os.path.join(WORK, name + ".h5"), os.path.join(WORK, name + ".json")
+    run(list(args) + ["-options_file", options("impact-cu-al-wide"), "-csph_output", out], env=env, timeout=300)
+    p = run_tool(["free_surface_metrics.py", out, "--out", js])
+    if p.returncode != 0:
+        raise RuntimeError("free_surface_metrics.py failed (%d): %s" % (p.returncode, p.stderr[-2000:]))
+    with open(js) as f:
+        return json.load(f)
+
+
 def one_line_error(p):
     """(ok, stderr): a refusal as the tools must give it: exit status 2, one
     line on stderr, no traceback."""

@@ -10,7 +10,7 @@ decreases, axial momentum is conserved to round-off. The aluminium's
 leading edge: without damage within 10% of the impedance-match estimate of
 test_impact_reduced.py (7.65 km/s); with damage within 10% of the bumper's
 rear row in one dimension with the same options (the scene 15 mm wide,
-python/free_surface_metrics.py). That row leaves faster than the impedance
+options/impact-cu-al-wide.opts, python/free_surface_metrics.py). That row leaves faster than the impedance
 match (SPH's free-surface kick, docs/bench/impact_scheme/README.md), and
 damage lets it keep that speed, so the edge is 1.11 of the estimate.
 Measured (2026-12-16): paper scheme nn median 0.23 dp, 83% of the debris
@@ -66,15 +66,10 @@ C.check(f["clumped"] < 0.2 and f["nn_median"] > 1.0,
 C.check(f["thin"] < 0.6 * p["thin"], "particle-thin sheets %.0f%% of the debris, against %.0f%%" % (100 * f["thin"], 100 * p["thin"]))
 C.check(abs(p["v_al"] - V_AL) <= 0.1 * V_AL,
         "paper: aluminium leading edge %.2f km/s within 10%% of %.2f (impedance match)" % (p["v_al"], V_AL))
-# The fragmentation options in one dimension (both bodies 15 mm wide): the rear row's peak speed.
-wide = os.path.join(csph_run.WORK, "fragmentation_free_surface.h5")
-csph_run.run(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064, "-csph_body0_hi", "1.5,0.345",
-              "-csph_body1_hi", "1.5,0", "-ts_max_time", 1.6, "-csph_snapshot_dt", 0.1, "-csph_output", wide]
-             + PAPER + ["-csph_artificial_stress", 0.3, "-csph_damage"], env={"OMP_NUM_THREADS": "2"})
-fs_json = os.path.join(csph_run.WORK, "fragmentation_free_surface.json")
-subprocess.run(["/usr/bin/python3", os.path.join(csph_run.SOURCE, "python", "free_surface_metrics.py"), wide,
-                "--out", fs_json], check=True, capture_output=True)
-v_1d = json.load(open(fs_json))["rear_row"]["peak_km_s"]
+# The fragmentation options in one dimension (options/impact-cu-al-wide.opts): the rear row's peak speed.
+v_1d = csph_run.free_surface(["-options_file", csph_run.options("impact-cu-al"), "-csph_h", 0.064] + PAPER
+                             + ["-csph_artificial_stress", 0.3, "-csph_damage"], "fragmentation_free_surface",
+                             env={"OMP_NUM_THREADS": "2"})["rear_row"]["peak_km_s"]
 C.check(abs(f["v_al"] - v_1d) <= 0.1 * v_1d,
         "fragment: aluminium leading edge %.2f km/s within 10%% of the 1-D rear row's %.2f (%.3f of the impedance "
         "match; issue 12's 1.10 not met)" % (f["v_al"], v_1d, f["v_al"] / V_AL))

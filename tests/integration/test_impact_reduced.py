@@ -17,8 +17,8 @@ independent estimate is made of them). The paper's scheme gave the rod
 scheme to its reference outputs.
 
 The aluminium's leading edge, the bumper's rear row, is checked in one
-dimension first: the same scene 15 mm wide (python/free_surface_metrics.py,
-examples/bench/free_surface.sh). There the plate's second row must leave
+dimension first: the same scene 15 mm wide (options/impact-cu-al-wide.opts,
+python/free_surface_metrics.py, examples/bench/free_surface.sh). There the plate's second row must leave
 within 10% of the impedance match's u_fs. The rear row leaves faster: SPH's
 free-surface kick, 1.14-1.18 u_fs at h = 0.16-0.64 mm with the scene's
 (paper) viscosity, 1.19-1.22 with the limited one, not converging with h (docs/bench/impact_scheme/README.md, "The
@@ -146,15 +146,9 @@ for scene, h, tend, target, kind, p_bound, E_bound in [
         lead = m["cloud"]["leading_z_mm"]
         C.check(lead < -20.0, "%s: debris cloud leading edge at %.1f mm, %.2f km/s" % (scene, lead, m["cloud"]["leading_vz_km_s"]))
         z_al, v_al, z_cu = impedance_match_edges(tend)
-        # The same options in one dimension: both bodies 15 mm wide, rows near the axis.
-        wide = os.path.join(csph_run.WORK, "reduced_free_surface.h5")
-        csph_run.run(["-options_file", csph_run.options(scene), "-csph_h", h, "-csph_body0_hi", "1.5,0.345",
-                      "-csph_body1_hi", "1.5,0", "-ts_max_time", 1.6, "-csph_snapshot_dt", 0.1, "-csph_output", wide],
-                     env={"OMP_NUM_THREADS": "2"}, timeout=300)
-        fs_json = os.path.join(csph_run.WORK, "reduced_free_surface.json")
-        subprocess.run(["/usr/bin/python3", os.path.join(csph_run.SOURCE, "python", "free_surface_metrics.py"), wide,
-                        "--out", fs_json], check=True, capture_output=True)
-        fs = json.load(open(fs_json))
+        # The same options in one dimension (options/impact-cu-al-wide.opts), rows near the axis.
+        fs = csph_run.free_surface(["-options_file", csph_run.options(scene), "-csph_h", h], "reduced_free_surface",
+                                   env={"OMP_NUM_THREADS": "2"})
         C.check(abs(fs["u_fs_km_s"] - v_al) < 1e-3 * v_al, "free_surface_metrics' u_fs %.3f km/s is this test's %.3f"
                 % (fs["u_fs_km_s"], v_al))
         bracket(fs["second_row"]["peak_km_s"], v_al, "1-D plate: second row's peak speed (km/s)", "impedance match")
@@ -162,8 +156,8 @@ for scene, h, tend, target, kind, p_bound, E_bound in [
         C.check(1.0 < kick < 1.25, "1-D plate: rear row's peak %.2f km/s = %.3f u_fs, the free-surface kick "
                 "(1.18 on 2026-12-24; regression guard: between 1 and 1.25)" % (fs["rear_row"]["peak_km_s"], kick))
         v_1d = fs["rear_row"]["peak_km_s"]
-        flight = (-z_al / 10 - 0.287) / (v_al / 10)  # us since the shock reached the rear face
-        bracket(lead, 10 * (-0.287 - v_1d / 10 * flight), "debris leading edge (mm)", "the 1-D rear row in free flight")
+        # the impedance match's free flight of the rear face, at the 1-D rear row's speed instead of u_fs
+        bracket(lead, -2.87 + (z_al + 2.87) * v_1d / v_al, "debris leading edge (mm)", "the 1-D rear row in free flight")
         bracket(-m["cloud"]["leading_vz_km_s"], v_1d, "its velocity (km/s)", "the 1-D rear row")
         print("note  aluminium edge / impedance match u_fs = %.3f (issue 12's target 1.10: %s)"
               % (-m["cloud"]["leading_vz_km_s"] / v_al, "met" if -m["cloud"]["leading_vz_km_s"] <= 1.1 * v_al else "not met"))
