@@ -12,8 +12,9 @@ from a build of 299fb7e on this machine by up to 9.4e-14, libm/Boost round-off
 in the ring table). Then each scene with the scheme file must be bitwise what
 it is with -csph_scheme paper1993 alone (the paper's defaults are that
 option's; the file spells out the rest; plus the scene-level choice the
-file resets, damage), and csph's default scheme (limited)
-must compute something else. Units: cm, g, microseconds; Mbar.
+file resets, damage), and the run without the file must record the scheme
+it used: csph's default (limited), or the scene's own (the Cu-Al scene's
+paper viscosity with damage). Units: cm, g, microseconds; Mbar.
 """
 import os
 
