@@ -2,7 +2,8 @@
 # labels: integration;strength
 # timeout: 300
 """The rod (options/rod-w-steel.opts) at a coarse h = 0.25 cm to 6 us with
-Johnson-Cook and with Steinberg-Guinan on both materials
+Johnson-Cook (options/rod-johnson-cook.opts, the rod's option set) and with
+Steinberg-Guinan on both materials
 (-csph_material_NAME_strength, options/materials.opts): runs to the end with
 every field finite and plastic flow; the output names the model; every
 particle's von Mises stress within the model's flow stress at its own eps_p
@@ -32,7 +33,10 @@ def von_mises(s):
 
 def run(tag, model, ranks=1):
     out = os.path.join(csph_run.WORK, "flow_stress_%s.h5" % tag)
-    extra = [] if model == "epp" else ["-csph_material_tungsten_strength", model, "-csph_material_steel_strength", model]
+    if model == "johnson-cook":  # the rod's Johnson-Cook option set, as a user gives it
+        extra = ["-options_file", csph_run.options("rod-johnson-cook")]
+    else:
+        extra = [] if model == "epp" else ["-csph_material_tungsten_strength", model, "-csph_material_steel_strength", model]
     csph_run.run(ROD + extra + ["-csph_output", out, "-csph_threads", 1], ranks=ranks, timeout=250)
     return out
 

@@ -12,7 +12,9 @@ test_impact_reduced.py (7.65 km/s); with damage within 10% of the bumper's
 rear row in one dimension with the same options (the scene 15 mm wide,
 options/impact-cu-al-wide.opts, python/free_surface_metrics.py). That row leaves faster than the impedance
 match (SPH's free-surface kick, docs/bench/impact_scheme/README.md), and
-damage lets it keep that speed, so the edge is 1.11 of the estimate.
+damage lets it keep that speed, so the edge is 1.11 of the estimate with the
+Gaussian kernel of the paper's option set (the Cu-Al scene's Wendland C4 kernel
+halves the kick: test_impact_reduced.py).
 Measured (2026-12-16): paper scheme nn median 0.23 dp, 83% of the debris
 closer than 0.5 dp, 40% on particle-thin sheets; with both options 1.66 dp,
 8%, 15%; aluminium leading edge 7.14 / 8.39 km/s. 2026-12-24, with
@@ -72,7 +74,8 @@ v_1d = csph_run.free_surface(["-options_file", csph_run.options("impact-cu-al"),
                              env={"OMP_NUM_THREADS": "2"})["rear_row"]["peak_km_s"]
 C.check(abs(f["v_al"] - v_1d) <= 0.1 * v_1d,
         "fragment: aluminium leading edge %.2f km/s within 10%% of the 1-D rear row's %.2f (%.3f of the impedance "
-        "match; issue 12's 1.10 not met)" % (f["v_al"], v_1d, f["v_al"] / V_AL))
+        "match; issue 12's 1.10 with these options' Gaussian kernel: %s)"
+        % (f["v_al"], v_1d, f["v_al"] / V_AL, "met" if f["v_al"] <= 1.1 * V_AL else "not met"))
 C.check(f["rel_p"] < 1e-14, "fragmentation options: axial momentum change %.1e of its scale (round-off)" % f["rel_p"])
 run = res["fragment"][1]
 prev, ok, top = None, True, 0.0

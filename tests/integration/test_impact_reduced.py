@@ -20,14 +20,16 @@ The aluminium's leading edge, the bumper's rear row, is checked in one
 dimension first: the same scene 15 mm wide (options/impact-cu-al-wide.opts,
 python/free_surface_metrics.py, examples/bench/free_surface.sh). There the plate's second row must leave
 within 10% of the impedance match's u_fs. The rear row leaves faster: SPH's
-free-surface kick, 1.14-1.18 u_fs at h = 0.16-0.64 mm with the scene's
-(paper) viscosity, 1.19-1.22 with the limited one, not converging with h (docs/bench/impact_scheme/README.md, "The
-free-surface kick"); it is bounded here as a regression guard. With damage
-the rear row fails in tension and keeps that speed, so the cloud's
-aluminium edge is checked against the one-dimensional rear row (within 10%:
-nothing in the axisymmetric cloud may speed it up further, e.g. an axis
-jet). Issue 12's target, the edge within 10% of u_fs, is not met with
-damage (1.10 at this h, 1.15 at full resolution); the run prints the ratio.
+free-surface kick, whose size is set by the kernel's support in particle
+spacings and does not shrink with h (docs/bench/impact_scheme/README.md, "The
+free-surface kick" and "2026-12-24, night"): 1.07-1.09 u_fs at h = 0.16-0.64 mm
+with the scene's Wendland C4 kernel (support 2 h), 1.14-1.18 with the
+Gaussian (3 h); it is bounded here as a regression guard that the Gaussian
+fails. With damage the rear row fails in tension and keeps that speed, so
+the cloud's aluminium edge is checked against the one-dimensional rear row
+(within 10%: nothing in the axisymmetric cloud may speed it up further, e.g.
+an axis jet) and, issue 12's target, against u_fs (within 10%: 1.05 at this
+h, 1.07 at full resolution; the Gaussian kernel gave 1.10 and 1.15).
 """
 import json
 import os
@@ -153,14 +155,14 @@ for scene, h, tend, target, kind, p_bound, E_bound in [
                 % (fs["u_fs_km_s"], v_al))
         bracket(fs["second_row"]["peak_km_s"], v_al, "1-D plate: second row's peak speed (km/s)", "impedance match")
         kick = fs["rear_row"]["peak_over_u_fs"]
-        C.check(1.0 < kick < 1.25, "1-D plate: rear row's peak %.2f km/s = %.3f u_fs, the free-surface kick "
-                "(1.18 on 2026-12-24; regression guard: between 1 and 1.25)" % (fs["rear_row"]["peak_km_s"], kick))
+        C.check(1.0 < kick < 1.15, "1-D plate: rear row's peak %.2f km/s = %.3f u_fs, the free-surface kick "
+                "(1.085 on 2026-12-24, 1.176 with the Gaussian kernel; regression guard: between 1 and 1.15)"
+                % (fs["rear_row"]["peak_km_s"], kick))
         v_1d = fs["rear_row"]["peak_km_s"]
         # the impedance match's free flight of the rear face, at the 1-D rear row's speed instead of u_fs
         bracket(lead, -2.87 + (z_al + 2.87) * v_1d / v_al, "debris leading edge (mm)", "the 1-D rear row in free flight")
         bracket(-m["cloud"]["leading_vz_km_s"], v_1d, "its velocity (km/s)", "the 1-D rear row")
-        print("note  aluminium edge / impedance match u_fs = %.3f (issue 12's target 1.10: %s)"
-              % (-m["cloud"]["leading_vz_km_s"] / v_al, "met" if -m["cloud"]["leading_vz_km_s"] <= 1.1 * v_al else "not met"))
+        bracket(-m["cloud"]["leading_vz_km_s"], v_al, "aluminium edge's velocity (km/s)", "impedance match, issue 12")
         bracket(m["by_material"]["copper"]["leading_z_mm"], z_cu, "copper leading edge (mm)", "impedance match")
         bracket(m["cloud"]["max_radius_mm"], 17.50, "cloud radius (mm)", "regression guard")
         bracket(m["hole_diameter_mm"], 20.35, "bumper hole diameter (mm)", "regression guard")

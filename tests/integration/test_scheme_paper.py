@@ -11,10 +11,11 @@ relative 1e-12 of its scale (the files come from another build: they differ
 from a build of 299fb7e on this machine by up to 9.4e-14, libm/Boost round-off
 in the ring table). Then each scene with the scheme file must be bitwise what
 it is with -csph_scheme paper1993 alone (the paper's defaults are that
-option's; the file spells out the rest; plus the scene-level choice the
-file resets, damage), and the run without the file must record the scheme
-it used: csph's default (limited), or the scene's own (the Cu-Al scene's
-paper viscosity with damage). Units: cm, g, microseconds; Mbar.
+option's; the file spells out the rest; plus the scene-level choices the
+file resets, damage and the kernel), and the run without the file must
+record the scheme it used: csph's default (limited), or the scene's own (the
+Cu-Al scene's paper viscosity with damage and the Wendland C4 kernel). Units:
+cm, g, microseconds; Mbar.
 """
 import os
 
@@ -63,10 +64,11 @@ for name, args in CASES.items():
     default = os.path.join(csph_run.WORK, "scheme_default_%s.h5" % name)
     common = args + ["-csph_threads", 1, "-csph_progress_interval", 0]
     csph_run.run(common + ["-options_file", SCHEME, "-csph_output", with_scheme])
-    # The scene-level choice the file also resets (the impact scenes' damage; a no-op for the Noh
-    # scenes): -csph_scheme sets the scheme's defaults, a scene's explicit option wins.
-    csph_run.run(common + ["-csph_scheme", "paper1993", "-csph_damage", "false",
-                           "-csph_output", paper])
+    # The scene-level choices the file also resets (the impact scenes' damage, the Cu-Al scene's
+    # kernel; no-ops for the Noh scenes): -csph_scheme sets the scheme's defaults, a scene's
+    # explicit option wins.
+    csph_run.run(common + ["-csph_scheme", "paper1993", "-csph_damage", "false", "-csph_kernel", "gaussian",
+                           "-csph_cutoff", 3, "-csph_output", paper])
     csph_run.run(common + ["-ts_max_steps", 20, "-csph_output", default])
     same_steps, worst, where = compare(ref, with_scheme)
     C.check(same_steps, "%s: the scheme file gives the reference's snapshots, steps and times" % name)
