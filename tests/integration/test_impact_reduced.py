@@ -11,7 +11,8 @@ of the impedance-match estimate below (an independent estimate: the
 Hugoniots of Table I and the release isentrope, no SPH), the other figures
 as regression guards (10% of the values this code gave on 2026-12-16, the
 rod's on 2026-12-20 with the default scheme, -csph_scheme limited; the
-cloud's radius on 2026-12-24 with the scene's paper viscosity and damage; no
+cloud's radius on 2026-12-24 with the scene's paper viscosity, damage and
+Wendland C4 kernel (17.50 mm with the Gaussian); no
 independent estimate is made of them). The paper's scheme gave the rod
 19.54 mm deep with a 9.65 mm hole at 20 us; test_scheme_paper holds that
 scheme to its reference outputs.
@@ -164,7 +165,7 @@ for scene, h, tend, target, kind, p_bound, E_bound in [
         bracket(-m["cloud"]["leading_vz_km_s"], v_1d, "its velocity (km/s)", "the 1-D rear row")
         bracket(-m["cloud"]["leading_vz_km_s"], v_al, "aluminium edge's velocity (km/s)", "impedance match, issue 12")
         bracket(m["by_material"]["copper"]["leading_z_mm"], z_cu, "copper leading edge (mm)", "impedance match")
-        bracket(m["cloud"]["max_radius_mm"], 17.50, "cloud radius (mm)", "regression guard")
+        bracket(m["cloud"]["max_radius_mm"], 16.22, "cloud radius (mm)", "regression guard")
         bracket(m["hole_diameter_mm"], 20.35, "bumper hole diameter (mm)", "regression guard")
     else:
         C.check(m["final"]["depth_mm"] > 10.0, "%s: crater depth %.1f mm at %g us" % (scene, m["final"]["depth_mm"], tend))
