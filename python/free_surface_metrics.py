@@ -18,9 +18,9 @@ Reported, from the snapshots (their spacing sets the time resolution):
     each snapshot, the largest and when, and the largest over the ratio
     u_fs (isentropic release);
   - the second row likewise.
-The rear row running ahead of u_fs is SPH's free-surface kick: the last
-row keeps its pressure while it is accelerated (its one-sided kernel sum
-sees half a velocity divergence), so it leaves faster than the continuum.
+The rear row running ahead of u_fs is SPH's free-surface kick; its size is
+set by the kernel's support in particle spacings and does not shrink with h
+(docs/bench/impact_scheme/README.md, "2026-12-24, night").
 Units: cm, us in the file; km/s and mm printed.
 """
 import argparse
